@@ -1,0 +1,298 @@
+"""Reference (numpy) implementation of the crush-actuator laws and their packing.
+
+The C engine plugin (``mjcrash/plugin/elements.c``, plugin name ``mjcrash.element``)
+implements exactly these laws; the tests hold it to this module. Each plugin
+actuator reads its parameters, on every call, from the model's custom numeric field
+``mjcrash/<actuator name>`` laid out by :func:`pack` (so that per-case models in
+``mujoco.batch`` and the written ``model.xml`` carry their own parameters).
+
+Variables: ``x`` (m) is the element's engagement deflection (compression for
+structural elements, elongation for belts), ``v`` (m/s) its rate. The actuator's
+tendon length is ``x``; the plugin writes ``actuator_force = -F`` so that F >= 0
+resists engagement. State: two numbers per element in ``plugin_state``:
+
+=============== ======================================================================
+kind            state[0]
+=============== ======================================================================
+crush           d_m, maximum engaged crush reached so far (m, beyond the gap)
+kelvin_contact  unused
+maxwell         s, damper deflection (inner node) (m)
+standard_solid  s, inner node: damper deflection of the Maxwell branch (hybrid1) or
+                deflection of the Kelvin unit (hybrid2) (m)
+belt            p, load-limiter payout (m)
+pulse           unused
+=============== ======================================================================
+
+``force`` is a pure function of (x, v, state, t) and is what the plugin's compute
+evaluates at the start of a step; ``advance`` updates the state after the step,
+given x at the start (x0) and at the end (x1) of the step of length h, integrating
+inner nodes exactly for x linear in time over the step.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+
+from .model import (
+    Belt, Crush, Element, HalfSinePulse, Kelvin, Maxwell, Pulse, SinePulse,
+    StandardSolid, TablePulse, TeswPulse,
+)
+
+CRUSH, KELVIN_CONTACT, MAXWELL, STANDARD_SOLID, BELT, PULSE = 1, 2, 3, 4, 5, 6
+PULSE_TESW, PULSE_HALFSINE, PULSE_SINE, PULSE_TABLE = 1, 2, 3, 4
+NSTATE = 2
+PLUGIN_NAME = "mjcrash.element"
+NUMERIC_PREFIX = "mjcrash/"
+
+# A pure-Python float "no limit" that survives XML: durations of always-on pulses.
+FOREVER = 1e30
+
+
+def pack(element: Element) -> np.ndarray:
+    """Parameters of a stateful element as the plugin reads them (float64 vector).
+
+    Layouts (index: meaning):
+      crush:          0 kind, 1 k_u, 2 n, 3 gap, 4 loading damping, 5 npts,
+                      6.. d[npts], then F[npts]
+      kelvin_contact: 0 kind, 1 k, 2 c
+      maxwell:        0 kind, 1 k, 2 c, 3 contact (0/1)
+      standard_solid: 0 kind, 1 k1, 2 k2, 3 c, 4 form (1/2), 5 contact (0/1)
+      belt:           0 kind, 1 k, 2 slack, 3 load limit
+    """
+    if isinstance(element, Crush):
+        d = [p[0] for p in element.loading]
+        f = [p[1] for p in element.loading]
+        return np.array(
+            [CRUSH, element.unloading_stiffness, element.unloading_exponent,
+             element.gap, element.loading_damping, len(d), *d, *f], dtype=float)
+    if isinstance(element, Kelvin) and element.contact:
+        return np.array([KELVIN_CONTACT, element.k, element.c], dtype=float)
+    if isinstance(element, Maxwell):
+        return np.array([MAXWELL, element.k, element.c, float(element.contact)])
+    if isinstance(element, StandardSolid):
+        form = 1.0 if element.form == "hybrid1" else 2.0
+        return np.array([STANDARD_SOLID, element.k1, element.k2, element.c, form,
+                         float(element.contact)])
+    if isinstance(element, Belt) and element.load_limit is not None:
+        return np.array([BELT, element.k, element.slack, element.load_limit])
+    raise ValueError(f"{element.owner}: not a crush-actuator element (it is a tendon)")
+
+
+def pack_pulse(pulse: Pulse, mass: float) -> np.ndarray:
+    """Parameters of the sled-pulse actuator on one mass (kg).
+
+    Layout: 0 kind (6), 1 mass, 2 shape, 3 p1, 4 p2, 5 p3, 6 npts, 7.. t[npts], a[npts]
+    shape 1 TESW (e, j, duration); 2 half-sine (peak, duration, -);
+    3 sine (amplitude, frequency, duration or FOREVER); 4 table (-, -, -).
+    """
+    head = [PULSE, mass]
+    if isinstance(pulse, TeswPulse):
+        return np.array(head + [PULSE_TESW, pulse.e, pulse.j, pulse.duration, 0])
+    if isinstance(pulse, HalfSinePulse):
+        return np.array(head + [PULSE_HALFSINE, pulse.peak, pulse.duration, 0.0, 0])
+    if isinstance(pulse, SinePulse):
+        dur = FOREVER if pulse.duration is None else pulse.duration
+        return np.array(head + [PULSE_SINE, pulse.amplitude, pulse.frequency, dur, 0])
+    if isinstance(pulse, TablePulse):
+        n = len(pulse.time)
+        return np.array(head + [PULSE_TABLE, 0.0, 0.0, 0.0, n, *pulse.time, *pulse.accel])
+    raise ValueError(f"pulse {pulse!r}: unknown pulse type")
+
+
+# ---------------------------------------------------------------------------------
+# scalar laws (the plugin's arithmetic, step by step)
+
+
+def _crush_load(p: np.ndarray, x: float) -> float:
+    """Loading curve F(x) (N), x >= 0 beyond the gap; last slope beyond the table."""
+    n = int(p[5])
+    d = p[6:6 + n]
+    f = p[6 + n:6 + 2 * n]
+    if x >= d[n - 1]:
+        slope = max((f[n - 1] - f[n - 2]) / (d[n - 1] - d[n - 2]), 0.0)
+        return float(f[n - 1] + slope * (x - d[n - 1]))
+    # linear interpolation in the bracketing segment
+    i = int(np.searchsorted(d, x, side="right")) - 1
+    i = min(max(i, 0), n - 2)
+    w = (x - d[i]) / (d[i + 1] - d[i])
+    return float(f[i] + w * (f[i + 1] - f[i]))
+
+
+def _crush_unload(p: np.ndarray, x: float, dm: float) -> float:
+    ku, expo = p[1], p[2]
+    fm = _crush_load(p, dm)
+    if fm <= 0.0:
+        return 0.0
+    dp = dm - fm / ku
+    if x <= dp:
+        return 0.0
+    r = (x - dp) / (dm - dp)
+    return float(fm * (r if expo == 1.0 else r ** expo))
+
+
+def force(p: np.ndarray, x: float, v: float, state: Sequence[float], t: float = 0.0) -> float:
+    """Element force F (N; >= 0 resists engagement) at deflection x, rate v."""
+    kind = int(p[0])
+    if kind == CRUSH:
+        xe = x - p[3]
+        if xe <= 0.0:
+            return 0.0
+        dm = state[0]
+        if xe >= dm:
+            f = _crush_load(p, xe)
+            if v > 0.0:
+                f += p[4] * v
+            return f
+        return _crush_unload(p, xe, dm)
+    if kind == KELVIN_CONTACT:
+        if x <= 0.0:
+            return 0.0
+        return max(0.0, p[1] * x + p[2] * v)
+    if kind == MAXWELL:
+        e = x - state[0]
+        if p[3] and e < 0.0:
+            return 0.0
+        return float(p[1] * e)
+    if kind == STANDARD_SOLID:
+        k1, k2, form, contact = p[1], p[2], p[4], p[5]
+        s = state[0]
+        if form == 1.0:
+            f1 = k1 * x
+            f2 = k2 * (x - s)
+            if contact:
+                f1, f2 = max(f1, 0.0), max(f2, 0.0)
+            return float(f1 + f2)
+        e = x - s
+        if contact and e < 0.0:
+            return 0.0
+        return float(k2 * e)
+    if kind == BELT:
+        e = x - p[2] - state[0]
+        if e <= 0.0:
+            return 0.0
+        return float(min(p[1] * e, p[3]))
+    if kind == PULSE:
+        return float(p[1] * pulse_accel(p, t))
+    raise ValueError(f"unknown law kind {kind}")
+
+
+def pulse_accel(p: np.ndarray, t: float) -> float:
+    """Sled deceleration a(t) (m/s^2) of a packed pulse."""
+    shape, p1, p2, p3 = int(p[2]), p[3], p[4], p[5]
+    if t < 0.0:
+        return 0.0
+    if shape == PULSE_TESW:
+        return float(p1 + p2 * t) if t <= p3 else 0.0
+    if shape == PULSE_HALFSINE:
+        return float(p1 * math.sin(math.pi * t / p2)) if t <= p2 else 0.0
+    if shape == PULSE_SINE:
+        return float(p1 * math.sin(2.0 * math.pi * p2 * t)) if t <= p3 else 0.0
+    if shape == PULSE_TABLE:
+        n = int(p[6])
+        tt = p[7:7 + n]
+        aa = p[7 + n:7 + 2 * n]
+        if t < tt[0] or t > tt[n - 1]:
+            return 0.0
+        return float(np.interp(t, tt, aa))
+    raise ValueError(f"unknown pulse shape {shape}")
+
+
+def _relax(s0: float, x0: float, x1: float, h: float, tau: float, beta: float) -> float:
+    """Exact s(h) of tau ds/dt = beta x(t) - s with x linear from x0 to x1."""
+    r = (x1 - x0) / h
+    decay = math.exp(-h / tau)
+    return beta * x1 - beta * r * tau + (s0 - beta * x0 + beta * r * tau) * decay
+
+
+def advance(p: np.ndarray, x0: float, x1: float, h: float, state: Sequence[float]) -> list[float]:
+    """State after a step of h (s) in which x went linearly from x0 to x1 (m).
+
+    Regime changes of contact-type elements inside a step are taken at the step's
+    end (first-order accurate at the switch, exact elsewhere).
+    """
+    kind = int(p[0])
+    s = list(state)
+    if kind == CRUSH:
+        s[0] = max(s[0], x1 - p[3])
+    elif kind == MAXWELL:
+        k, c, contact = p[1], p[2], p[3]
+        if not (contact and x0 - s[0] < 0.0):
+            s[0] = _relax(s[0], x0, x1, h, c / k, 1.0)
+    elif kind == STANDARD_SOLID:
+        k1, k2, c, form, contact = p[1], p[2], p[3], p[4], p[5]
+        engaged = not (contact and x0 - s[0] < 0.0)
+        if form == 1.0:
+            if engaged:
+                s[0] = _relax(s[0], x0, x1, h, c / k2, 1.0)
+        elif engaged:
+            s[0] = _relax(s[0], x0, x1, h, c / (k1 + k2), k2 / (k1 + k2))
+        else:  # Kelvin unit relaxes freely: c ds/dt = -k1 s
+            s[0] = s[0] * math.exp(-h * k1 / c)
+    elif kind == BELT:
+        k, slack, limit = p[1], p[2], p[3]
+        if k * (x1 - slack - s[0]) > limit:
+            s[0] = x1 - slack - limit / k
+    return s
+
+
+def elastic_energy(p: np.ndarray, x: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Recoverable energy (J) stored in the element at deflection x and state s.
+
+    Vectorised over samples: x and s (state[0]) of equal shape.
+    """
+    x = np.asarray(x, dtype=float)
+    s = np.asarray(s, dtype=float)
+    kind = int(p[0])
+    if kind == CRUSH:
+        xe = x - p[3]
+        dm = np.maximum(s, xe)
+        fm = np.array([_crush_load(p, float(v)) for v in dm.ravel()]).reshape(dm.shape)
+        dp = dm - fm / p[1]
+        span = np.where(dm > dp, dm - dp, 1.0)
+        r = np.clip((xe - dp) / span, 0.0, 1.0)
+        return np.where(fm > 0, fm * span / (p[2] + 1.0) * r ** (p[2] + 1.0), 0.0)
+    if kind == KELVIN_CONTACT:
+        return 0.5 * p[1] * np.maximum(x, 0.0) ** 2
+    if kind == MAXWELL:
+        e = x - s
+        if p[3]:
+            e = np.maximum(e, 0.0)
+        return 0.5 * p[1] * e ** 2
+    if kind == STANDARD_SOLID:
+        k1, k2, form, contact = p[1], p[2], p[4], p[5]
+        e = x - s
+        if form == 1.0:
+            x1 = np.maximum(x, 0.0) if contact else x
+            e = np.maximum(e, 0.0) if contact else e
+            return 0.5 * k1 * x1 ** 2 + 0.5 * k2 * e ** 2
+        e = np.maximum(e, 0.0) if contact else e
+        return 0.5 * k2 * e ** 2 + 0.5 * k1 * s ** 2
+    if kind == BELT:
+        f = np.minimum(p[1] * np.maximum(x - p[2] - s, 0.0), p[3])
+        return 0.5 * f ** 2 / p[1]
+    if kind == PULSE:
+        return np.zeros_like(x)
+    raise ValueError(f"unknown law kind {kind}")
+
+
+def run_history(p: np.ndarray, x: np.ndarray, h: float, t0: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Drive one law through a deflection history x[n] (m) sampled every h (s).
+
+    Returns (F[n], state[n, NSTATE]) with F[i] evaluated at x[i] with the rate
+    (x[i] - x[i-1]) / h and the state reached before step i, as the plugin does
+    when its tendon follows x.
+    """
+    n = len(x)
+    f = np.zeros(n)
+    st = np.zeros((n, NSTATE))
+    s = [0.0] * NSTATE
+    for i in range(n):
+        v = 0.0 if i == 0 else (x[i] - x[i - 1]) / h
+        st[i] = s
+        f[i] = force(p, float(x[i]), v, s, t0 + i * h)
+        if i + 1 < n:
+            s = advance(p, float(x[i]), float(x[i + 1]), h, s)
+    return f, st
