@@ -1,0 +1,177 @@
+"""Command line: ``mjcrash run | demo | scenes``.
+
+``mjcrash run SCENE --out DIR`` simulates a scene (a TOML file, or the name of a
+built-in scene) and writes ``summary.json`` (metrics, SI), ``channels.parquet`` (the
+Result) and ``model.xml`` (the MuJoCo model) into DIR, then prints a one-screen
+summary in the units of the field (g, km/h, mm, ms, kJ).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+from typing import Sequence
+
+from . import __version__
+from .units import G0
+
+DEMO_SCENE = "frontal_56kph"
+
+
+def _load(scene: str):
+    from . import scenes, scenefile
+
+    path = Path(scene)
+    if path.suffix == ".toml" or path.exists():
+        if not path.is_file():
+            raise SystemExit(f"mjcrash: {scene}: no such scene file")
+        return scenefile.load(path)
+    try:
+        return scenes.load(scene)
+    except KeyError as exc:
+        raise SystemExit(f"mjcrash: {exc.args[0]}") from None
+
+
+def _fmt(value: float | None, scale: float, unit: str, digits: int = 1) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "-"
+    return f"{value / scale:.{digits}f} {unit}"
+
+
+def summary_text(result, m) -> str:
+    """The one-screen summary of a run (units of the field)."""
+    sc = result.scenario
+    lines = [f"mjcrash {__version__}  {sc.kind}  {sc.title}".rstrip(),
+             f"  duration {_fmt(sc.duration, 1e-3, 'ms', 0)}, timestep {result.timestep:.3g} s, "
+             f"output {sc.output_rate / 1e3:g} kHz"]
+    for v in m.vehicles:
+        lines += [
+            f"  {v.vehicle} (reference mass '{v.reference_mass}'), impact "
+            f"{_fmt(v.impact_speed, 1 / 3.6, 'km/h')}",
+            f"    peak deceleration {_fmt(v.peak_deceleration, G0, 'g')} at "
+            f"{_fmt(v.peak_deceleration_time, 1e-3, 'ms')}",
+            f"    dynamic crush     {_fmt(v.dynamic_crush, 1e-3, 'mm')} at "
+            f"{_fmt(v.dynamic_crush_time, 1e-3, 'ms')}",
+            f"    delta-V {_fmt(v.delta_v, 1 / 3.6, 'km/h')}, rebound "
+            f"{_fmt(v.rebound_velocity, 1 / 3.6, 'km/h')}, restitution "
+            f"{'-' if v.restitution is None else f'{v.restitution:.3f}'}, "
+            f"ESW {_fmt(v.esw, G0, 'g')}",
+            "    separation " + (_fmt(v.separation_time, 1e-3, 'ms') if v.separation_time
+                                 is not None else "not reached (still in contact at the end)"),
+        ]
+        top = sorted(v.absorbed_energy.items(), key=lambda kv: -abs(kv[1]))
+        lines.append("    absorbed " + ", ".join(f"{k} {_fmt(e, 1e3, 'kJ', 2)}" for k, e in top))
+    if m.mutual_crush is not None:
+        lines.append(f"  closing {_fmt(m.closing_speed, 1 / 3.6, 'km/h')}, mutual crush "
+                     f"{_fmt(m.mutual_crush, 1e-3, 'mm')} at {_fmt(m.mutual_crush_time, 1e-3, 'ms')}"
+                     f", restitution {m.relative_restitution:.3f}")
+    if m.occupant_peak_deceleration is not None:
+        lines.append(f"  occupant peak {_fmt(m.occupant_peak_deceleration, G0, 'g')} at "
+                     f"{_fmt(m.occupant_peak_time, 1e-3, 'ms')}, excursion "
+                     f"{_fmt(m.occupant_excursion, 1e-3, 'mm')} at "
+                     f"{_fmt(m.occupant_excursion_time, 1e-3, 'ms')} (sled peak "
+                     f"{_fmt(m.sled_peak_deceleration, G0, 'g')})")
+    lines.append(f"  energy: initial {_fmt(m.initial_kinetic_energy, 1e3, 'kJ', 2)}, absorbed "
+                 f"{_fmt(m.absorbed_energy, 1e3, 'kJ', 2)}, balance error "
+                 f"{100 * m.energy_balance_error:.3f} %")
+    return "\n".join(lines)
+
+
+def write_run(scenario, out: Path):
+    """Simulate and write summary.json, channels.parquet and model.xml into ``out``.
+
+    Files are written into a temporary folder beside ``out`` and moved in place only
+    once all are complete, so a failed run leaves nothing half-written.
+    """
+    from .build import build
+    from .metrics import metrics
+    from .result import versions
+    from .simulate import run
+
+    built = build(scenario)
+    result = run(built)
+    m = metrics(result)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}."))
+    try:
+        result.save(tmp / "channels.parquet")
+        (tmp / "model.xml").write_text(built.to_xml())
+        summary = {"metrics": m.to_dict(), "versions": versions(),
+                   "timestep": result.timestep, "omega_max": result.omega_max}
+        (tmp / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=True))
+        out.mkdir(exist_ok=True)
+        for f in tmp.iterdir():
+            os.replace(f, out / f.name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return result, m
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    scenario = _load(args.scene)
+    result, m = write_run(scenario, Path(args.out))
+    print(summary_text(result, m))
+    print(f"  wrote {args.out}/summary.json, channels.parquet, model.xml")
+    return 0
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    args.scene = DEMO_SCENE
+    return _cmd_run(args)
+
+
+def _cmd_scenes(args: argparse.Namespace) -> int:
+    from . import scenes
+
+    for name in scenes.names():
+        sc = scenes.load(name)
+        print(f"{name:24s} {sc.kind:20s} {sc.title}")
+    if args.write:
+        dest = Path(args.write)
+        dest.mkdir(parents=True, exist_ok=True)
+        for name in scenes.names():
+            shutil.copyfile(scenes.path(name), dest / f"{name}.toml")
+        print(f"copied {len(scenes.names())} scene files to {dest}")
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="mjcrash", description=__doc__.split("\n")[0])
+    p.add_argument("--version", action="version", version=f"mjcrash {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="simulate a scene file or built-in scene",
+                       description="Simulate SCENE (a .toml file or a built-in scene name) and "
+                                   "write summary.json, channels.parquet and model.xml to --out.")
+    r.add_argument("scene", help="scene file (.toml) or built-in scene name (see `mjcrash scenes`)")
+    r.add_argument("--out", default="out", help="output folder (default: out)")
+    r.set_defaults(func=_cmd_run)
+    d = sub.add_parser("demo", help=f"run the default scene ({DEMO_SCENE})",
+                       description=f"Run the built-in default scene {DEMO_SCENE}.")
+    d.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
+    d.set_defaults(func=_cmd_demo)
+    s = sub.add_parser("scenes", help="list the built-in scenes",
+                       description="List the built-in scenes; --write copies their TOML files.")
+    s.add_argument("--write", metavar="DIR", help="copy the scene files into DIR")
+    s.set_defaults(func=_cmd_scenes)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    from .simulate import SimulationError
+
+    try:
+        return int(args.func(args))
+    except (ValueError, SimulationError, FileNotFoundError) as exc:
+        print(f"mjcrash: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,157 @@
+"""Crash-pulse metrics of a Result (pure functions; SI in, SI out).
+
+Per vehicle, from its reference mass (the occupant compartment):
+peak deceleration and its time; dynamic crush C (largest displacement of the
+reference mass toward the barrier, i.e. relative to the vehicle's front end) and its
+time t_m; delta-V (impact speed minus final speed of the reference mass); rebound
+velocity (the vehicle's centre-of-mass speed away from the barrier at the end) and the
+coefficient of restitution e = rebound / impact speed; ESW = V^2 / (2 C); the energy
+absorbed by each element. A vehicle-to-vehicle run adds the closing speed, the
+mutual crush (largest approach of the two reference masses), its time and the
+restitution of the relative motion. A sled test gives the occupant's peak ground-frame
+deceleration, its time and the largest forward excursion relative to the sled.
+Values are taken at the sample instants (times within one output sample).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from .build import INTERFACE
+from .model import BARRIER, BarrierImpact, SledTest, Vehicle, VehicleImpact
+from .result import Result
+
+
+@dataclass(frozen=True)
+class VehicleMetrics:
+    """Metrics of one vehicle (SI: m, s, m/s, m/s^2, J)."""
+
+    vehicle: str
+    reference_mass: str
+    impact_speed: float
+    peak_deceleration: float
+    peak_deceleration_time: float
+    dynamic_crush: float
+    dynamic_crush_time: float
+    delta_v: float
+    final_velocity: float
+    rebound_velocity: float
+    restitution: float | None
+    esw: float | None
+    separation_time: float | None
+    absorbed_energy: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Metrics:
+    """Metrics of a run; ``vehicles`` in scenario order."""
+
+    scenario: str
+    vehicles: tuple[VehicleMetrics, ...]
+    energy_balance_error: float  # fraction of the reference energy
+    initial_kinetic_energy: float
+    absorbed_energy: float
+    closing_speed: float | None = None
+    mutual_crush: float | None = None
+    mutual_crush_time: float | None = None
+    relative_restitution: float | None = None
+    occupant_peak_deceleration: float | None = None
+    occupant_peak_time: float | None = None
+    occupant_excursion: float | None = None
+    occupant_excursion_time: float | None = None
+    sled_peak_deceleration: float | None = None
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def _separation(result: Result, vehicle: Vehicle, after: int) -> float | None:
+    """First sample time after index ``after`` at which every element on the front
+    end carries no force and stays so to the end; None if still in contact."""
+    names = [f"{vehicle.name}/{e.name}/force" for e in vehicle.ends(BARRIER)]
+    if not names:
+        return None
+    loaded = np.zeros(len(result.time), dtype=bool)
+    for n in names:
+        loaded |= np.abs(result[n]) > 0.0
+    idx = np.nonzero(loaded)[0]
+    if len(idx) == 0:
+        return None
+    last = int(idx[-1])
+    if last >= len(result.time) - 1:
+        return None
+    return float(result.time[max(last + 1, after)])
+
+
+def vehicle_metrics(result: Result, vehicle: Vehicle, impact_speed: float,
+                    front: np.ndarray | None = None) -> VehicleMetrics:
+    """Metrics of one vehicle; ``front``: [n] displacement of its front end (m)."""
+    t = result.time
+    ref = vehicle.reference
+    base = f"{vehicle.name}/{ref}"
+    a = result[f"{base}/a_abs"] if f"{base}/a_abs" in result.channels else result[f"{base}/a"]
+    v = result[f"{base}/v"]
+    x = result[f"{base}/x"]
+    crush = x - (front if front is not None else 0.0)
+    i_peak = int(np.argmax(-a))
+    i_crush = int(np.argmax(crush))
+    total = vehicle.total_mass
+    v_cm = sum(result[f"{vehicle.name}/{m.name}/v"] * m.mass for m in vehicle.masses) / total
+    rebound = max(0.0, -float(v_cm[-1]))
+    c = float(crush[i_crush])
+    absorbed = {e.name: float(result[f"{vehicle.name}/{e.name}/absorbed"][-1])
+                for e in vehicle.elements}
+    return VehicleMetrics(
+        vehicle=vehicle.name, reference_mass=ref, impact_speed=impact_speed,
+        peak_deceleration=float(-a[i_peak]), peak_deceleration_time=float(t[i_peak]),
+        dynamic_crush=c, dynamic_crush_time=float(t[i_crush]),
+        delta_v=float(impact_speed - v[-1]), final_velocity=float(v[-1]),
+        rebound_velocity=rebound,
+        restitution=rebound / impact_speed if impact_speed > 0 else None,
+        esw=impact_speed ** 2 / (2.0 * c) if c > 0 and impact_speed > 0 else None,
+        separation_time=_separation(result, vehicle, i_crush),
+        absorbed_energy=absorbed,
+    )
+
+
+def metrics(result: Result) -> Metrics:
+    """All metrics of a Result (see the module docstring)."""
+    sc = result.scenario
+    e0 = float(result["energy/kinetic"][0])
+    absorbed = float(result["energy/absorbed"][-1])
+    common = dict(scenario=sc.kind, energy_balance_error=result.energy_error,
+                  initial_kinetic_energy=e0, absorbed_energy=absorbed)
+    if isinstance(sc, BarrierImpact):
+        assert sc.vehicle is not None
+        return Metrics(vehicles=(vehicle_metrics(result, sc.vehicle, sc.speed),), **common)
+    if isinstance(sc, VehicleImpact):
+        va, vb = sc.vehicles
+        vms = tuple(
+            vehicle_metrics(result, veh, speed, front=result[f"{veh.name}/{INTERFACE}/x"])
+            for veh, speed in ((va, sc.speed_a), (vb, sc.speed_b)))
+        approach = result[f"{va.name}/{va.reference}/x"] + result[f"{vb.name}/{vb.reference}/x"]
+        i = int(np.argmax(approach))
+        m_a, m_b = va.total_mass, vb.total_mass
+        vcm_a = sum(result[f"{va.name}/{m.name}/v"] * m.mass for m in va.masses) / m_a
+        vcm_b = sum(result[f"{vb.name}/{m.name}/v"] * m.mass for m in vb.masses) / m_b
+        separating = -(float(vcm_a[-1]) + float(vcm_b[-1]))
+        return Metrics(
+            vehicles=vms, closing_speed=sc.closing_speed, mutual_crush=float(approach[i]),
+            mutual_crush_time=float(result.time[i]),
+            relative_restitution=max(0.0, separating) / sc.closing_speed, **common)
+    if isinstance(sc, SledTest):
+        assert sc.occupant is not None
+        occ = sc.occupant
+        base = f"{occ.name}/{occ.reference}"
+        a = result[f"{base}/a_abs"]
+        x = result[f"{base}/x"]
+        i_a = int(np.argmax(-a))
+        i_x = int(np.argmax(x))
+        return Metrics(
+            vehicles=(),
+            occupant_peak_deceleration=float(-a[i_a]), occupant_peak_time=float(result.time[i_a]),
+            occupant_excursion=float(x[i_x]), occupant_excursion_time=float(result.time[i_x]),
+            sled_peak_deceleration=float(np.max(-result["sled/a"])), **common)
+    raise ValueError(f"metrics: unknown scenario {sc.kind!r}")

@@ -1,0 +1,128 @@
+"""Result of a run: sampled channels (SI) plus the scenario, saved as Parquet.
+
+Channel names (all SI, forward positive in each vehicle's own frame):
+
+* ``<vehicle>/<mass>/x`` displacement (m), ``/v`` velocity (m/s), ``/a`` acceleration
+  (m/s^2; a deceleration is negative). Sled tests: x, v, a are relative to the sled,
+  ``/a_abs`` and ``/v_abs`` are in the ground frame; ``sled/a`` and ``sled/v`` are
+  the sled's own (ground frame) acceleration and speed.
+* ``<vehicle>/<element>/deflection`` (m, engagement: compression, or elongation for
+  belts), ``/force`` (N, >= 0 resists engagement), ``/absorbed`` and ``/elastic`` (J).
+* ``interface_contact/...`` (vehicle-to-vehicle: the contact of the two fronts).
+* ``energy/kinetic``, ``/elastic``, ``/absorbed``, ``/external``, ``/balance`` (J).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from .model import Scenario
+
+FORMAT = "mjcrash-result-1"
+
+
+def channel_name(vehicle: str, item: str) -> str:
+    return f"{vehicle}/{item}"
+
+
+def versions() -> dict[str, str]:
+    """Versions of the software that produced a result."""
+    import mujoco
+
+    from . import __version__
+
+    return {"mjcrash": __version__, "mujoco": mujoco.__version__,
+            "numpy": np.__version__, "pyarrow": pa.__version__}
+
+
+@dataclass(frozen=True)
+class Result:
+    """Channels of one run sampled at the scenario's output rate.
+
+    time: [n] s from first contact. channels: name -> [n] array (see module doc).
+    timestep: s, integration step. energy_error: largest |balance| / reference energy.
+    omega_max: rad/s, the highest natural frequency the timestep was chosen for.
+    """
+
+    scenario: Scenario
+    time: np.ndarray
+    channels: dict[str, np.ndarray]
+    timestep: float
+    energy_error: float
+    omega_max: float
+    meta: dict[str, str] = field(default_factory=versions)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.channels[name]
+        except KeyError:
+            import difflib
+
+            close = difflib.get_close_matches(name, list(self.channels), n=3)
+            raise KeyError(f"no channel {name!r}" + (f"; did you mean {close}?" if close else "")) from None
+
+    def names(self, prefix: str = "") -> list[str]:
+        return [n for n in self.channels if n.startswith(prefix)]
+
+    # -- Parquet -----------------------------------------------------------------
+    def table(self) -> pa.Table:
+        """The channels as an Arrow table (column ``time`` first) with metadata."""
+        from .scenefile import to_dict
+
+        cols = {"time": self.time, **self.channels}
+        meta = {
+            "format": FORMAT,
+            "scene": json.dumps(to_dict(self.scenario)),
+            "timestep": repr(self.timestep),
+            "energy_error": repr(self.energy_error),
+            "omega_max": repr(self.omega_max),
+            "versions": json.dumps(self.meta),
+        }
+        t = pa.table({k: pa.array(np.asarray(v, dtype=np.float64)) for k, v in cols.items()})
+        return t.replace_schema_metadata({k.encode(): v.encode() for k, v in meta.items()})
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write the channels to a Parquet file, atomically (a temp file, then rename)."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        os.close(fd)
+        try:
+            pq.write_table(self.table(), tmp)
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+        return path
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> "Result":
+        """Read a Result written by :meth:`save`; clear errors for other files."""
+        from .scenefile import from_dict
+
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: no such result file")
+        try:
+            table = pq.read_table(path)
+        except (pa.ArrowInvalid, OSError) as exc:
+            raise ValueError(f"{path}: not a readable Parquet file ({exc})") from exc
+        meta = {k.decode(): v.decode() for k, v in (table.schema.metadata or {}).items()}
+        if meta.get("format") != FORMAT:
+            raise ValueError(f"{path}: not an mjcrash result (metadata format = "
+                             f"{meta.get('format')!r}, expected {FORMAT!r})")
+        data = {name: table.column(name).to_numpy() for name in table.column_names}
+        time = data.pop("time")
+        return cls(
+            scenario=from_dict(json.loads(meta["scene"]), source=str(path)),
+            time=time, channels=data, timestep=float(meta["timestep"]),
+            energy_error=float(meta["energy_error"]), omega_max=float(meta["omega_max"]),
+            meta=json.loads(meta["versions"]))

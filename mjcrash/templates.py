@@ -1,0 +1,33 @@
+"""The MJCF templates of ``mjcf/`` (world, barrier, sled), shipped with the package.
+
+An installed wheel carries them as the package ``mjcrash.mjcf``; in a source checkout
+(editable install, or ``PYTHONPATH``) they are read from the repository's ``mjcf/``.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+import mujoco
+
+
+def folder() -> Path:
+    """The folder holding the MJCF templates."""
+    try:
+        return Path(str(resources.files("mjcrash.mjcf")))
+    except ModuleNotFoundError:
+        return Path(__file__).resolve().parent.parent / "mjcf"
+
+
+def names() -> list[str]:
+    """File names of the templates, sorted."""
+    return sorted(p.name for p in folder().glob("*.xml"))
+
+
+def spec(name: str) -> mujoco.MjSpec:
+    """A fresh MjSpec parsed from template ``name`` (e.g. ``"world.xml"``)."""
+    path = folder() / name
+    if not path.is_file():
+        raise FileNotFoundError(f"no MJCF template {name!r} in {folder()} (have {names()})")
+    return mujoco.MjSpec.from_file(str(path))
