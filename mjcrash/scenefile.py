@@ -1,0 +1,550 @@
+"""TOML scene files that map one to one onto the model dataclasses.
+
+A scene file describes one :class:`~mjcrash.model.Scenario`::
+
+    [scenario]                    # the scenario dataclass's own fields
+    type = "rigid_barrier"        # SCENARIO_TYPES key: rigid_barrier | vehicle_to_vehicle | sled
+    speed = "56 km/h"
+    duration = "150 ms"
+
+    [[vehicle]]                   # Vehicle; rigid_barrier: one, vehicle_to_vehicle: two
+    name = "car"                  # (vehicle_a then vehicle_b), sled: one (the occupant)
+    length = "4.8 m"
+    reference_mass = "cabin"
+
+    [[vehicle.mass]]              # Vehicle.masses, in order
+    name = "cabin"
+    mass = "1500 kg"
+    x = "2.5 m"
+
+    [[vehicle.element]]           # Vehicle.elements, in order
+    type = "crush"                # ELEMENT_TYPES key
+    name = "rails"
+    front = "barrier"
+    rear = "cabin"
+    loading = [[0, 0], ["100 mm", "150 kN"], ["400 mm", "250 kN"]]
+    unloading_stiffness = "5 MN/m"
+
+    [pulse]                       # SledTest.pulse; sled only
+    type = "tesw"                 # PULSE_TYPES key
+    e = "15 g"
+    j = "0.05 g/ms"
+    duration = "100 ms"
+
+Keys are the dataclass field names; ``type`` is the class's ``kind``. A quantity is a
+number (SI) or a string with units (see :mod:`mjcrash.units`); :data:`FIELDS` gives each
+field's dimension. A field left out takes the dataclass default (TOML has no null: an
+optional field that is None is left out). ``Crush.loading`` is a list of
+``[deflection, force]`` pairs (numbers in SI or unit strings) or a table
+``{deflection = [...], force = [...]}`` with optional ``deflection_unit`` and
+``force_unit`` for its bare numbers; ``TablePulse.time``/``accel`` are arrays with
+optional ``time_unit``/``accel_unit`` the same way.
+
+The dicts of :func:`to_dict`/:func:`from_dict` have the file's structure (SI numbers
+from :func:`to_dict`; :func:`from_dict` also reads unit strings): they are what a
+result stores as metadata and what sweeps modify. ``loads(dumps(s)) == s``.
+
+Every error is a :class:`ValueError` naming the source, the TOML path of the field
+(``car.toml: vehicle[0].element[2].unloading_stiffness``), the value and the rule.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import os
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any, Literal
+
+import tomli_w
+
+from . import units
+from .model import (
+    ELEMENT_TYPES,
+    PULSE_TYPES,
+    SCENARIO_TYPES,
+    Belt,
+    BarrierImpact,
+    Crush,
+    Damper,
+    HalfSinePulse,
+    Kelvin,
+    Mass,
+    Maxwell,
+    Scenario,
+    SinePulse,
+    SledTest,
+    Spring,
+    StandardSolid,
+    TablePulse,
+    TeswPulse,
+    Vehicle,
+    VehicleImpact,
+)
+
+__all__ = ["FIELDS", "Field", "dump", "dumps", "from_dict", "load", "loads", "to_dict"]
+
+
+@dataclass(frozen=True)
+class Field:
+    """How one dataclass field is written in a scene file.
+
+    kind: "quantity" (a number of ``dimension``), "text" (a string, passed through),
+        "flag" (true/false), "size" (three lengths), "curve" (the (deflection, force)
+        table of :class:`~mjcrash.model.Crush`) or "series" (an array of ``dimension``
+        with an optional ``<name>_unit`` key beside it).
+    dimension: a :data:`mjcrash.units.DIMENSIONS` name, for quantity and series.
+    required: the file must give it (the dataclass has no usable default).
+    """
+
+    kind: Literal["quantity", "text", "flag", "size", "curve", "series"]
+    dimension: str = "dimensionless"
+    required: bool = False
+
+
+def _q(dimension: str, required: bool = False) -> Field:
+    return Field("quantity", dimension, required)
+
+
+_TEXT = Field("text")
+_NAME = Field("text", required=True)
+_FLAG = Field("flag")
+_ENDS = {"name": _NAME, "front": _NAME, "rear": _NAME}
+_RUN = {
+    "duration": _q("time"),
+    "output_rate": _q("frequency"),
+    "timestep": _q("time"),
+    "title": _TEXT,
+}
+
+#: For each dataclass, how its fields are written (fields not listed are structural:
+#: Vehicle.masses/elements are [[vehicle.mass]]/[[vehicle.element]], a scenario's
+#: vehicles are [[vehicle]] and SledTest.pulse is [pulse]).
+FIELDS: Mapping[type, Mapping[str, Field]] = MappingProxyType({
+    Mass: MappingProxyType({
+        "name": _NAME, "mass": _q("mass", True), "x": _q("length"), "size": Field("size"),
+    }),
+    Vehicle: MappingProxyType({
+        "name": _NAME, "length": _q("length"), "width": _q("length"),
+        "height": _q("length"), "reference_mass": _TEXT,
+    }),
+    Spring: MappingProxyType({
+        **_ENDS, "k": _q("stiffness", True), "free_play": _q("length"), "one_sided": _TEXT,
+    }),
+    Damper: MappingProxyType({**_ENDS, "c": _q("damping", True)}),
+    Kelvin: MappingProxyType({
+        **_ENDS, "k": _q("stiffness", True), "c": _q("damping", True), "contact": _FLAG,
+    }),
+    Maxwell: MappingProxyType({
+        **_ENDS, "k": _q("stiffness", True), "c": _q("damping", True), "contact": _FLAG,
+    }),
+    StandardSolid: MappingProxyType({
+        **_ENDS, "k1": _q("stiffness", True), "k2": _q("stiffness", True),
+        "c": _q("damping", True), "form": _TEXT, "contact": _FLAG,
+    }),
+    Crush: MappingProxyType({
+        **_ENDS, "loading": Field("curve", required=True),
+        "unloading_stiffness": _q("stiffness", True),
+        "unloading_exponent": _q("dimensionless"), "gap": _q("length"),
+        "loading_damping": _q("damping"),
+    }),
+    Belt: MappingProxyType({
+        **_ENDS, "k": _q("stiffness", True), "slack": _q("length"),
+        "load_limit": _q("force"),
+    }),
+    TeswPulse: MappingProxyType({
+        "e": _q("acceleration", True), "j": _q("jerk", True), "duration": _q("time", True),
+    }),
+    HalfSinePulse: MappingProxyType({
+        "peak": _q("acceleration", True), "duration": _q("time", True),
+    }),
+    SinePulse: MappingProxyType({
+        "amplitude": _q("acceleration", True), "frequency": _q("frequency", True),
+        "duration": _q("time"),
+    }),
+    TablePulse: MappingProxyType({
+        "time": Field("series", "time", True), "accel": Field("series", "acceleration", True),
+    }),
+    BarrierImpact: MappingProxyType({**_RUN, "speed": _q("velocity", True)}),
+    VehicleImpact: MappingProxyType({
+        **_RUN, "speed_a": _q("velocity"), "speed_b": _q("velocity"),
+        "interface_mass": _q("mass"), "interface_stiffness": _q("stiffness"),
+    }),
+    SledTest: MappingProxyType({**_RUN, "speed": _q("velocity")}),
+})
+
+#: scenario class -> its Vehicle fields, filled from [[vehicle]] in this order
+VEHICLE_FIELDS: Mapping[type, tuple[str, ...]] = MappingProxyType({
+    BarrierImpact: ("vehicle",),
+    VehicleImpact: ("vehicle_a", "vehicle_b"),
+    SledTest: ("occupant",),
+})
+#: scenario class -> its pulse field, filled from [pulse]
+PULSE_FIELDS: Mapping[type, str] = MappingProxyType({SledTest: "pulse"})
+#: Vehicle field -> its array-of-tables key in a vehicle
+VEHICLE_CHILDREN: Mapping[str, str] = MappingProxyType({"masses": "mass", "elements": "element"})
+
+_TOP = ("scenario", "vehicle", "pulse")
+_CURVE = ("deflection", "force")
+_CURVE_KEYS = ("deflection", "force", "deflection_unit", "force_unit")
+_COUNT = {
+    1: "exactly one [[vehicle]]",
+    2: "exactly two [[vehicle]] tables (vehicle_a, then vehicle_b)",
+}
+
+
+# ---------------------------------------------------------------------------------
+# messages
+
+
+def _show(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _error(source: str, path: str, value: object, rule: str) -> ValueError:
+    return ValueError(f"{source}: {path} = {_show(value)}: {rule}")
+
+
+def _hint(word: str, options: Sequence[str]) -> str:
+    close = difflib.get_close_matches(word, list(options), n=1)
+    if close:
+        return f" (did you mean {close[0]!r}?)"
+    return f" (valid: {', '.join(options)})"
+
+
+def _join(path: str, key: str) -> str:
+    return f"{path}.{key}" if path else key
+
+
+# ---------------------------------------------------------------------------------
+# reading
+
+
+def _table(value: object, source: str, path: str, what: str) -> Mapping[str, Any]:
+    if not isinstance(value, Mapping):
+        raise _error(source, path, value, f"must be a table ({what})")
+    for key in value:
+        if not isinstance(key, str):
+            raise _error(source, path, key, "keys must be strings")
+    return value
+
+
+def _tables(value: object, source: str, path: str, header: str) -> list[Mapping[str, Any]]:
+    if isinstance(value, Mapping):
+        raise _error(source, path, value,
+                     f"must be an array of tables: write [[{header}]], not [{header}]")
+    if not isinstance(value, (list, tuple)):
+        raise _error(source, path, value, f"must be an array of tables [[{header}]]")
+    return [_table(v, source, f"{path}[{i}]", f"a [[{header}]] entry") for i, v in enumerate(value)]
+
+
+def _kind(table: Mapping[str, Any], registry: Mapping[str, type], source: str, path: str,
+          what: str) -> type:
+    where = _join(path, "type")
+    if "type" not in table:
+        raise ValueError(f"{source}: {where}: missing (the {what} type, one of "
+                         f"{', '.join(registry)})")
+    name = table["type"]
+    if not isinstance(name, str) or name not in registry:
+        hint = _hint(name, list(registry)) if isinstance(name, str) else ""
+        raise _error(source, where, name,
+                     f"unknown {what} type{hint}; valid types: {', '.join(registry)}")
+    return registry[name]
+
+
+def _check_keys(table: Mapping[str, Any], allowed: Sequence[str], source: str, path: str,
+                what: str) -> None:
+    for key, value in table.items():
+        if key not in allowed:
+            raise _error(source, _join(path, key), value,
+                         f"unknown key for {what}{_hint(key, list(allowed))}")
+
+
+def _series(values: object, dimension: str, unit: object, source: str, path: str,
+            unit_path: str) -> tuple[float, ...]:
+    """An array of quantities; bare numbers are in ``unit`` (SI when None)."""
+    if not isinstance(values, (list, tuple)):
+        raise _error(source, path, values, f"must be an array of {dimension} values")
+    factor = 1.0
+    if unit is not None:
+        where = f"{source}: {unit_path}"
+        factor = units.unit_factor(unit, dimension, where)  # type: ignore[arg-type]
+    out = []
+    for i, v in enumerate(values):
+        where = f"{source}: {path}[{i}]"
+        if isinstance(v, str):
+            out.append(units.parse(v, dimension, where))
+        else:
+            out.append(units.parse(v, dimension, where) * factor)
+    return tuple(out)
+
+
+def _curve(value: object, source: str, path: str) -> tuple[tuple[float, float], ...]:
+    """Crush.loading: [[d, F], ...] or {deflection = [...], force = [...], *_unit}."""
+    if isinstance(value, Mapping):
+        _check_keys(value, _CURVE_KEYS, source, path, "a loading table")
+        for key in _CURVE:
+            if key not in value:
+                raise ValueError(f"{source}: {path}.{key}: missing (the loading table needs "
+                                 f"deflection = [...] and force = [...])")
+        d = _series(value["deflection"], "length", value.get("deflection_unit"), source,
+                    f"{path}.deflection", f"{path}.deflection_unit")
+        f = _series(value["force"], "force", value.get("force_unit"), source,
+                    f"{path}.force", f"{path}.force_unit")
+        if len(d) != len(f):
+            raise _error(source, f"{path}.force", value["force"],
+                         f"needs as many points as deflection ({len(d)}), got {len(f)}")
+        return tuple(zip(d, f))
+    if not isinstance(value, (list, tuple)):
+        raise _error(source, path, value, "must be a list of [deflection, force] pairs or a "
+                     "table {deflection = [...], force = [...]}")
+    pairs = []
+    for i, pair in enumerate(value):
+        if not isinstance(pair, (list, tuple)) or len(pair) != 2:
+            raise _error(source, f"{path}[{i}]", pair, "must be a [deflection, force] pair")
+        pairs.append((
+            units.parse(pair[0], "length", f"{source}: {path}[{i}][0]"),
+            units.parse(pair[1], "force", f"{source}: {path}[{i}][1]"),
+        ))
+    return tuple(pairs)
+
+
+def _defaults(cls: type) -> dict[str, object]:
+    return {
+        f.name: f.default for f in dataclasses.fields(cls)
+        if f.default is not dataclasses.MISSING
+    }
+
+
+def _read_fields(cls: type, table: Mapping[str, Any], source: str, path: str, what: str,
+                 extra: Sequence[str] = ()) -> dict[str, object]:
+    """Check ``table`` against ``FIELDS[cls]`` and read its values (SI)."""
+    spec = FIELDS[cls]
+    series_units = [f"{k}_unit" for k, f in spec.items() if f.kind == "series"]
+    allowed = list(spec) + series_units + list(extra)
+    _check_keys(table, allowed, source, path, what)
+    defaults = _defaults(cls)
+    out: dict[str, object] = {}
+    for key, f in spec.items():
+        where = _join(path, key)
+        value = table.get(key)
+        if value is None:
+            if f.required:
+                raise ValueError(f"{source}: {where}: missing (required for {what})")
+            if key in table and defaults.get(key, 0.0) is not None:
+                raise _error(source, where, None, "may not be empty (leave it out for the "
+                             f"default {defaults.get(key)!r})")
+            continue
+        out[key] = _read_value(f, value, table, source, where, key)
+    return out
+
+
+def _read_value(f: Field, value: object, table: Mapping[str, Any], source: str, where: str,
+                key: str) -> object:
+    if f.kind == "quantity":
+        return units.parse(value, f.dimension, f"{source}: {where}")
+    if f.kind == "text":
+        if not isinstance(value, str):
+            raise _error(source, where, value, "must be a string")
+        return value
+    if f.kind == "flag":
+        if not isinstance(value, bool):
+            raise _error(source, where, value, "must be true or false")
+        return value
+    if f.kind == "size":
+        if not isinstance(value, (list, tuple)) or len(value) != 3:
+            raise _error(source, where, value, "must be three lengths [length, width, height]")
+        return tuple(
+            units.parse(v, "length", f"{source}: {where}[{i}]") for i, v in enumerate(value)
+        )
+    if f.kind == "curve":
+        return _curve(value, source, where)
+    if f.kind == "series":
+        unit_key = f"{key}_unit"
+        return _series(value, f.dimension, table.get(unit_key), source, where,
+                       where[: -len(key)] + unit_key)
+    raise AssertionError(f.kind)  # pragma: no cover
+
+
+def _construct(cls: type, kwargs: dict[str, object], source: str, path: str) -> Any:
+    try:
+        return cls(**kwargs)
+    except ValueError as e:
+        raise ValueError(f"{source}: {path}: {e}") from e
+
+
+def _read_vehicle(table: Mapping[str, Any], source: str, path: str) -> Vehicle:
+    kwargs = _read_fields(Vehicle, table, source, path, "a vehicle",
+                          extra=tuple(VEHICLE_CHILDREN.values()))
+    mpath, epath = _join(path, "mass"), _join(path, "element")
+    if "mass" not in table:
+        raise ValueError(f"{source}: {mpath}: missing (a vehicle needs at least one "
+                         f"[[vehicle.mass]])")
+    masses = []
+    for j, m in enumerate(_tables(table["mass"], source, mpath, "vehicle.mass")):
+        p = f"{mpath}[{j}]"
+        masses.append(_construct(Mass, _read_fields(Mass, m, source, p, "a mass"), source, p))
+    elements = []
+    for j, e in enumerate(_tables(table.get("element", []), source, epath, "vehicle.element")):
+        p = f"{epath}[{j}]"
+        cls = _kind(e, ELEMENT_TYPES, source, p, "element")
+        kw = _read_fields(cls, e, source, p, f"a {cls.kind} element", extra=("type",))
+        elements.append(_construct(cls, kw, source, p))
+    kwargs["masses"] = tuple(masses)
+    kwargs["elements"] = tuple(elements)
+    return _construct(Vehicle, kwargs, source, path)
+
+
+def from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Scenario:
+    """Build a scenario from the scene-file structure (SI numbers or unit strings).
+
+    ``source`` names the origin in messages (a file name). Does not modify ``d``.
+    """
+    top = _table(d, source, "<top>", "a scene")
+    _check_keys(top, _TOP, source, "", "a scene file")
+    if "scenario" not in top:
+        raise ValueError(f"{source}: scenario: missing (a [scenario] table with type = one of "
+                         f"{', '.join(SCENARIO_TYPES)})")
+    sc = _table(top["scenario"], source, "scenario", "[scenario]")
+    cls = _kind(sc, SCENARIO_TYPES, source, "scenario", "scenario")
+    what = f"a {cls.kind} scenario"
+    kwargs = _read_fields(cls, sc, source, "scenario", what, extra=("type",))
+
+    slots = VEHICLE_FIELDS[cls]
+    vehicles = _tables(top.get("vehicle", []), source, "vehicle", "vehicle")
+    if len(vehicles) != len(slots):
+        raise ValueError(f"{source}: vehicle: {what} needs {_COUNT[len(slots)]}, "
+                         f"got {len(vehicles)}")
+    for i, (slot, v) in enumerate(zip(slots, vehicles)):
+        kwargs[slot] = _read_vehicle(v, source, f"vehicle[{i}]")
+
+    pulse_slot = PULSE_FIELDS.get(cls)
+    if pulse_slot is None:
+        if "pulse" in top:
+            raise _error(source, "pulse", top["pulse"],
+                         f"only a sled scenario has a [pulse]; this is {what}")
+    else:
+        if "pulse" not in top:
+            raise ValueError(f"{source}: pulse: missing (a sled scenario needs a [pulse] "
+                             f"table with type = one of {', '.join(PULSE_TYPES)})")
+        pt = _table(top["pulse"], source, "pulse", "[pulse]")
+        pcls = _kind(pt, PULSE_TYPES, source, "pulse", "pulse")
+        kw = _read_fields(pcls, pt, source, "pulse", f"a {pt['type']} pulse", extra=("type",))
+        kwargs[pulse_slot] = _construct(pcls, kw, source, "pulse")
+    return _construct(cls, kwargs, source, "scenario")
+
+
+def loads(text: str, source: str = "<string>") -> Scenario:
+    """Read a scenario from TOML text; ``source`` names it in messages."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ValueError(f"{source}: TOML syntax error: {e}") from e
+    return from_dict(data, source)
+
+
+def load(path: str | os.PathLike[str]) -> Scenario:
+    """Read a scenario from a TOML scene file (UTF-8)."""
+    source = os.fspath(path)
+    with open(source, encoding="utf-8") as fh:
+        text = fh.read()
+    return loads(text, source)
+
+
+# ---------------------------------------------------------------------------------
+# writing
+
+
+def _write_fields(obj: object, kind: str | None = None) -> dict[str, Any]:
+    out: dict[str, Any] = {} if kind is None else {"type": kind}
+    for key, f in FIELDS[type(obj)].items():
+        value = getattr(obj, key)
+        if value is None:
+            continue  # TOML has no null: left out, read back as the default None
+        if f.kind == "quantity":
+            out[key] = float(value)
+        elif f.kind in ("size", "series"):
+            out[key] = [float(v) for v in value]
+        elif f.kind == "curve":
+            out[key] = [[float(d), float(F)] for d, F in value]
+        else:
+            out[key] = value
+    return out
+
+
+def _write_vehicle(v: Vehicle) -> dict[str, Any]:
+    out = _write_fields(v)
+    out["mass"] = [_write_fields(m) for m in v.masses]
+    if v.elements:
+        out["element"] = [_write_fields(e, e.kind) for e in v.elements]
+    return out
+
+
+def to_dict(scenario: Scenario) -> dict[str, Any]:
+    """The scene-file structure of ``scenario``: plain dicts, lists, str, bool and SI
+    floats (JSON and TOML friendly). ``from_dict(to_dict(s)) == s``."""
+    cls = type(scenario)
+    if cls not in VEHICLE_FIELDS:
+        raise ValueError(f"to_dict: {scenario!r} is not one of the scenario types "
+                         f"{', '.join(SCENARIO_TYPES)}")
+    out: dict[str, Any] = {"scenario": _write_fields(scenario, cls.kind)}
+    out["vehicle"] = [_write_vehicle(getattr(scenario, s)) for s in VEHICLE_FIELDS[cls]]
+    pulse_slot = PULSE_FIELDS.get(cls)
+    if pulse_slot is not None:
+        pulse = getattr(scenario, pulse_slot)
+        out["pulse"] = _write_fields(pulse, pulse.kind)
+    return out
+
+
+def _array(values: list[Any], indent: str = "") -> str:
+    """A TOML array of floats (or of arrays of floats), compact but wrapped."""
+    if values and isinstance(values[0], list):
+        inner = [_array(v) for v in values]
+    else:
+        inner = [str(float(v)) for v in values]  # as tomli_w writes floats
+    one_line = f"[{', '.join(inner)}]"
+    if len(one_line) <= 80 and not (values and isinstance(values[0], list) and len(values) > 2):
+        return one_line
+    per_line = 1 if values and isinstance(values[0], list) else 8
+    rows = [", ".join(inner[i : i + per_line]) for i in range(0, len(inner), per_line)]
+    return "[\n" + "".join(f"    {r},\n" for r in rows) + "]"
+
+
+def _chunk(header: str, table: Mapping[str, Any]) -> str:
+    lines = [header]
+    for key, value in table.items():
+        if isinstance(value, list):
+            lines.append(f"{key} = {_array(value)}")
+        else:
+            lines.append(tomli_w.dumps({key: value}).rstrip("\n"))
+    return "\n".join(lines) + "\n"
+
+
+def dumps(scenario: Scenario) -> str:
+    """TOML text of ``scenario`` in SI numbers (kg, m, s, N, ...); ``loads(dumps(s)) == s``.
+
+    The layout is the scene-file layout ([scenario], [[vehicle]], [[vehicle.mass]],
+    [[vehicle.element]], [pulse]); values are written with tomli_w.
+    """
+    d = to_dict(scenario)
+    chunks = ["# mjcrash scene; numbers in SI units (kg, m, s, N, N/m, N s/m)\n",
+              _chunk("[scenario]", d["scenario"])]
+    for v in d["vehicle"]:
+        own = {k: x for k, x in v.items() if k not in VEHICLE_CHILDREN.values()}
+        chunks.append(_chunk("[[vehicle]]", own))
+        chunks.extend(_chunk("[[vehicle.mass]]", m) for m in v["mass"])
+        chunks.extend(_chunk("[[vehicle.element]]", e) for e in v.get("element", []))
+    if "pulse" in d:
+        chunks.append(_chunk("[pulse]", d["pulse"]))
+    return "\n".join(chunks)
+
+
+def dump(scenario: Scenario, path: str | os.PathLike[str]) -> None:
+    """Write ``scenario`` as a TOML scene file (UTF-8)."""
+    with open(os.fspath(path), "w", encoding="utf-8") as fh:
+        fh.write(dumps(scenario))
+

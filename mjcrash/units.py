@@ -1,0 +1,226 @@
+"""Unit conversion at the edges (scene files, CLI, reports); SI everywhere else.
+
+This is the only module that knows conversion factors. Values come in as numbers
+(taken as SI) or as strings with units (``"56 km/h"``, ``"4.2 klb"``,
+``"0.0444 klb*s/in"``, ``"20 g"``) and leave as SI floats.
+
+Conventions of the crash literature that the parser follows:
+
+* **Weights for forces.** A force-type quantity (force, stiffness, damping, energy)
+  given in mass units is read as the weight of that mass: ``"6 klb/in"`` is
+  6000 lbf/in, ``"0.0444 klb*s/in"`` is 44.4 lbf s/in (multiplied by :data:`G0`).
+  A mass given as a weight (``"3300 lbf"``, ``"3.3 kip"``, ``"14.7 kN"``) is divided
+  by :data:`G0`.
+* **g for accelerations.** Where an acceleration (or a jerk) is expected, ``g`` (and
+  ``G``) mean standard gravity, 9.80665 m/s^2: ``"20 g"``, ``"0.05 g/ms"``.
+  Elsewhere ``g`` is the gram.
+
+The registry :data:`UREG` is built once at import and never changed afterwards.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from numbers import Real
+
+import pint
+
+__all__ = [
+    "DIMENSIONS",
+    "FOOT",
+    "G0",
+    "INCH",
+    "KIP",
+    "KLB",
+    "KN",
+    "KPH",
+    "LB",
+    "LBF",
+    "MILE",
+    "MM",
+    "MPH",
+    "MS",
+    "UREG",
+    "format_quantity",
+    "parse",
+    "unit_factor",
+]
+
+# ---------------------------------------------------------------------------------
+# Exact definitions (SI per unit), for code that needs a factor without parsing.
+
+G0 = 9.80665  #: m/s^2 per g, standard gravity (exact, CGPM 1901)
+INCH = 0.0254  #: m per inch (exact)
+FOOT = 0.3048  #: m per foot (exact)
+MILE = 1609.344  #: m per international mile (exact)
+MM = 1e-3  #: m per mm
+MS = 1e-3  #: s per ms
+KPH = 1000.0 / 3600.0  #: m/s per km/h
+MPH = MILE / 3600.0  #: m/s per mph (0.44704, exact)
+LB = 0.45359237  #: kg per pound mass (exact)
+KLB = 1000.0 * LB  #: kg per kilopound mass
+LBF = LB * G0  #: N per pound-force
+KIP = 1000.0 * LBF  #: N per kip (1000 lbf)
+KN = 1000.0  #: N per kN
+
+
+def _build_registry() -> pint.UnitRegistry:
+    ureg = pint.UnitRegistry()
+    # pint already knows mph, kph, kip, lbf, in, ft, ms, kN, g0 (standard_gravity) and
+    # prefixed pounds (klb, klbf); add the spellings it lacks.
+    ureg.define("kmh = kilometer / hour")
+    return ureg
+
+
+#: The package's unit registry: built once, not mutated after import.
+UREG: pint.UnitRegistry = _build_registry()
+
+
+# dimension -> (SI unit, what the message says is expected)
+_DIMENSIONS: dict[str, tuple[str, str]] = {
+    "mass": ("kg", "a mass (kg, lb, klb, or a weight in lbf/kip)"),
+    "length": ("m", "a length (m, mm, in, ft)"),
+    "time": ("s", "a time (s, ms)"),
+    "velocity": ("m/s", "a velocity (m/s, km/h, mph)"),
+    "acceleration": ("m/s**2", "an acceleration (m/s^2, g)"),
+    "jerk": ("m/s**3", "a jerk, acceleration per time (m/s^3, g/ms, g/s)"),
+    "force": ("N", "a force (N, kN, lbf, kip; lb and klb read as weights)"),
+    "stiffness": ("N/m", "a stiffness (N/m, kN/mm, MN/m, lbf/in, klb/in)"),
+    "damping": ("N*s/m", "a damping coefficient (N*s/m, kN*s/m, lbf*s/in, klb*s/in)"),
+    "energy": ("J", "an energy (J, kJ, ft*lbf)"),
+    "frequency": ("Hz", "a frequency (Hz, kHz, 1/s)"),
+    "dimensionless": ("dimensionless", "a plain number"),
+}
+
+#: The dimensions :func:`parse` understands.
+DIMENSIONS: tuple[str, ...] = tuple(_DIMENSIONS)
+
+_TARGET = {d: UREG.parse_units(si).dimensionality for d, (si, _) in _DIMENSIONS.items()}
+_GRAVITY = UREG.Quantity(1.0, "standard_gravity")
+_WEIGHTED = ("force", "stiffness", "damping", "energy")
+_ACCELERATED = ("acceleration", "jerk")
+
+_NUMBER = re.compile(r"\s*([-+]?(?:\d[\d_]*(?:\.[\d_]*)?|\.\d[\d_]*)(?:[eE][-+]?\d+)?)\s*(.*?)\s*")
+_NONFINITE = re.compile(r"\s*[-+]?(nan|inf|infinity)\b", re.IGNORECASE)
+_G = re.compile(r"(?<![A-Za-z_])[gG](?![A-Za-z0-9_])")
+
+
+def _spec(dimension: str) -> tuple[str, str]:
+    try:
+        return _DIMENSIONS[dimension]
+    except KeyError:
+        raise ValueError(
+            f"unknown dimension {dimension!r}; known: {', '.join(DIMENSIONS)}"
+        ) from None
+
+
+def _units(text: str, dimension: str, where: str, value: object) -> pint.Unit:
+    """Parse a unit expression (no number), with 'g' as gravity for accelerations."""
+    if dimension in _ACCELERATED:
+        text = _G.sub("g0", text)
+    try:
+        return UREG.parse_units(text)
+    except pint.UndefinedUnitError as e:
+        names = e.unit_names if isinstance(e.unit_names, str) else ", ".join(e.unit_names)
+        raise ValueError(f"{where} = {value!r}: unknown unit {names!r}") from None
+    except Exception:  # pint's tokenizer raises a variety of errors
+        raise ValueError(
+            f"{where} = {value!r}: cannot read the unit {text!r} "
+            f"(write e.g. 'km/h', 'klb*s/in', 'm/s^2')"
+        ) from None
+
+
+def _to_si(q: pint.Quantity, dimension: str, where: str, value: object) -> float:
+    """Convert ``q`` to SI for ``dimension``, applying the weight convention."""
+    si, expected = _spec(dimension)
+    target = _TARGET[dimension]
+    if q.dimensionality != target:
+        if dimension in _WEIGHTED and (q * _GRAVITY).dimensionality == target:
+            q = q * _GRAVITY  # a mass where a force is meant: its weight
+        elif dimension == "mass" and (q / _GRAVITY).dimensionality == target:
+            q = q / _GRAVITY  # a weight where a mass is meant
+        else:
+            got = str(q.dimensionality)
+            hint = ""
+            if got == "dimensionless" and dimension != "dimensionless":
+                hint = " (give a unit, or write the number unquoted for SI)"
+            raise ValueError(f"{where} = {value!r}: expected {expected}, got {got}{hint}")
+    return float(q.to(si).magnitude)
+
+
+def parse(value: object, dimension: str, where: str) -> float:
+    """Read ``value`` as a quantity of ``dimension`` and return it in SI.
+
+    Args:
+        value: a number (int or float, taken as SI) or a string ``"<number> <unit>"``
+            such as ``"56 km/h"``, ``"6 klb/in"``, ``"150 ms"``, ``"20 g"``.
+        dimension: one of :data:`DIMENSIONS` (mass, length, time, velocity,
+            acceleration, jerk, force, stiffness, damping, energy, frequency,
+            dimensionless).
+        where: what the value is, for messages (e.g. ``"car.toml: scenario.speed"``).
+
+    Returns:
+        The value in SI (kg, m, s, m/s, m/s^2, m/s^3, N, N/m, N s/m, J, Hz, 1).
+
+    Raises:
+        ValueError: naming ``where``, the value and the rule, for a wrong dimension,
+            an unreadable string or unit, a non-finite number or a non-number.
+    """
+    _spec(dimension)
+    if isinstance(value, bool) or not isinstance(value, (Real, str)):
+        raise ValueError(
+            f"{where} = {value!r}: must be a number (SI) or a string with units, "
+            f"e.g. '56 km/h'"
+        )
+    if isinstance(value, str):
+        if _NONFINITE.match(value):
+            raise ValueError(f"{where} = {value!r}: must be finite")
+        m = _NUMBER.fullmatch(value)
+        if m is None:
+            raise ValueError(
+                f"{where} = {value!r}: expected a number followed by a unit, "
+                f"e.g. '56 km/h' or '4.2 klb'"
+            )
+        magnitude = float(m.group(1))
+        if not math.isfinite(magnitude):
+            raise ValueError(f"{where} = {value!r}: must be finite")
+        unit = _units(m.group(2), dimension, where, value)
+        result = _to_si(UREG.Quantity(magnitude, unit), dimension, where, value)
+    else:
+        result = float(value)
+    if not math.isfinite(result):
+        raise ValueError(f"{where} = {value!r}: must be finite")
+    return result
+
+
+def unit_factor(unit: str, dimension: str, where: str = "unit") -> float:
+    """SI value of one ``unit`` of ``dimension`` (e.g. ``("km/h", "velocity")`` -> 1/3.6).
+
+    Follows the same conventions as :func:`parse` ("klb" for a force is its weight,
+    "g" for an acceleration is gravity). Raises ValueError naming ``where``.
+    """
+    _spec(dimension)
+    if not isinstance(unit, str):
+        raise ValueError(f"{where} = {unit!r}: must be a unit string, e.g. 'mm' or 'kN'")
+    if not unit.strip():
+        raise ValueError(f"{where} = {unit!r}: must name a unit, e.g. 'mm' or 'kN'")
+    u = _units(unit, dimension, where, unit)
+    return _to_si(UREG.Quantity(1.0, u), dimension, where, unit)
+
+
+def format_quantity(value_si: float, dimension: str, unit: str, fmt: str = ".4g") -> str:
+    """Format an SI value in ``unit`` for reports: ``(15.5556, "velocity", "km/h")``
+    -> ``"56 km/h"``.
+
+    Args:
+        value_si: the value in SI units of ``dimension``.
+        dimension: one of :data:`DIMENSIONS`.
+        unit: the unit to show, read as by :func:`parse` (``"klb"`` for a force
+            shows pounds-force in thousands, ``"g"`` for an acceleration shows g).
+        fmt: format specification of the number.
+    """
+    if isinstance(value_si, bool) or not isinstance(value_si, Real):
+        raise ValueError(f"format_quantity: value {value_si!r} must be a number")
+    factor = unit_factor(unit, dimension, where=f"format_quantity unit for {dimension}")
+    return f"{float(value_si) / factor:{fmt}} {unit.strip()}"
