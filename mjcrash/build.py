@@ -106,8 +106,57 @@ class BuiltModel:
         return int(round(1.0 / (self.scenario.output_rate * self.timestep)))
 
     def to_xml(self) -> str:
-        """The model as MJCF; it loads in plain MuJoCo once the plugin is loaded."""
-        return self.spec.to_xml()
+        """The model as MJCF; it loads in plain MuJoCo once the plugin is loaded.
+
+        MuJoCo 4.0.1 writes numbers with 6 significant digits; the values the
+        dynamics depend on (timestep, body masses and inertias, tendon laws, plugin
+        parameters, initial velocities) are rewritten here from the compiled model
+        with shortest round-trip decimals, so the file reproduces the run exactly.
+        """
+        return exact_xml(self.spec.to_xml(), self.model)
+
+
+def _num(values: np.ndarray | float) -> str:
+    return " ".join(repr(float(v)) for v in np.atleast_1d(values))
+
+
+def exact_xml(xml: str, model: mujoco.MjModel) -> str:
+    """Rewrite the dynamics-relevant numbers of an MJCF string from ``model``."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.fromstring(xml)
+    name = lambda obj, i: mujoco.mj_id2name(model, obj, i)  # noqa: E731
+    opt = root.find("option")
+    if opt is not None:
+        opt.set("timestep", _num(model.opt.timestep))
+    bodies = {name(mujoco.mjtObj.mjOBJ_BODY, i): i for i in range(1, model.nbody)}
+    for el in root.iter("body"):
+        i = bodies.get(el.get("name"))
+        inertial = el.find("inertial")
+        if i is None or inertial is None:
+            continue
+        inertial.set("mass", _num(model.body_mass[i]))
+        inertial.set("pos", _num(model.body_ipos[i]))
+        inertial.set("diaginertia", _num(model.body_inertia[i]))
+    tendons = {name(mujoco.mjtObj.mjOBJ_TENDON, i): i for i in range(model.ntendon)}
+    for el in root.iter("fixed"):
+        i = tendons[el.get("name")]
+        for attr, value in (("stiffness", model.tendon_stiffness[i]),
+                            ("damping", model.tendon_damping[i]),
+                            ("springlength", model.tendon_lengthspring[i])):
+            if el.get(attr) is not None or np.any(value != 0):
+                el.set(attr, _num(value))
+        for w, joint in enumerate(el.findall("joint")):
+            joint.set("coef", _num(model.wrap_prm[model.tendon_adr[i] + w]))
+    numerics = {name(mujoco.mjtObj.mjOBJ_NUMERIC, i): i for i in range(model.nnumeric)}
+    for el in root.iter("numeric"):
+        i = numerics[el.get("name")]
+        adr, size = model.numeric_adr[i], model.numeric_size[i]
+        el.set("data", _num(model.numeric_data[adr:adr + size]))
+    for i, el in enumerate(root.iter("key")):
+        el.set("qvel", _num(model.key_qvel[i]))
+        el.set("qpos", _num(model.key_qpos[i]))
+    return ET.tostring(root, encoding="unicode")
 
 
 def _template(name: str) -> mujoco.MjSpec:
@@ -280,6 +329,7 @@ def build(scenario: Scenario) -> BuiltModel:
     else:
         h = out_period / math.ceil(out_period / h_max * (1 - 1e-12))
     spec.option.timestep = h
+    spec.compiler.saveinertial = True  # model.xml carries the lumped masses
 
     try:
         model = spec.compile()

@@ -138,7 +138,7 @@ def force(p: np.ndarray, x: float, v: float, state: Sequence[float], t: float = 
     kind = int(p[0])
     if kind == CRUSH:
         xe = x - p[3]
-        if xe <= 0.0:
+        if xe < 0.0:
             return 0.0
         dm = state[0]
         if xe >= dm:
@@ -148,7 +148,7 @@ def force(p: np.ndarray, x: float, v: float, state: Sequence[float], t: float = 
             return f
         return _crush_unload(p, xe, dm)
     if kind == KELVIN_CONTACT:
-        if x <= 0.0:
+        if x < 0.0:  # in contact from x = 0: a closing impact starts at F = c v
             return 0.0
         return max(0.0, p[1] * x + p[2] * v)
     if kind == MAXWELL:
