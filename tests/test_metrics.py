@@ -1,0 +1,68 @@
+"""Metrics on runs with known answers."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from mjcrash import scenes
+from mjcrash.metrics import metrics
+from mjcrash.model import BarrierImpact, Crush, Mass, Vehicle
+from mjcrash.simulate import simulate
+
+
+def test_crush_barrier_metrics_closed_form() -> None:
+    m, v, k, ku = 1500.0, 15.0, 1.2e6, 9.0e6
+    car = Vehicle("car", (Mass("body", m),),
+                  (Crush("front", "barrier", "body", loading=((0, 0), (1, k)),
+                         unloading_stiffness=ku),))
+    r = simulate(BarrierImpact(vehicle=car, speed=v, duration=0.2))
+    vm = metrics(r).vehicles[0]
+    w, wu = math.sqrt(k / m), math.sqrt(ku / m)
+    dt = r.time[1] - r.time[0]
+    assert vm.dynamic_crush == pytest.approx(v / w, rel=5e-3), "C = V / omega"
+    assert abs(vm.dynamic_crush_time - math.pi / (2 * w)) <= dt, "t_m = pi / (2 omega)"
+    assert vm.peak_deceleration == pytest.approx(v * w, rel=5e-3), "A = V omega"
+    e = math.sqrt(k / ku)
+    assert vm.restitution == pytest.approx(e, rel=5e-3), "e = sqrt(k / k_u)"
+    assert vm.rebound_velocity == pytest.approx(e * v, rel=5e-3)
+    assert vm.delta_v == pytest.approx(v * (1 + e), rel=5e-3), "delta-V = V (1 + e)"
+    assert vm.esw == pytest.approx(v**2 / (2 * v / w), rel=5e-3), "ESW = V^2 / (2 C)"
+    t_sep = math.pi / (2 * w) + math.pi / (2 * wu)
+    assert vm.separation_time == pytest.approx(t_sep, abs=dt), "separation after unloading"
+    assert vm.absorbed_energy["front"] == pytest.approx(0.5 * m * v**2 * (1 - e**2), rel=5e-3)
+
+
+def test_vehicle_to_vehicle_metrics() -> None:
+    r = simulate(scenes.load("truck_into_car"))
+    mt = metrics(r)
+    assert mt.closing_speed == pytest.approx(58 * 0.44704)
+    # the scene's unloading was set for e = 0.17 (e^2 = k / k_u of each front)
+    assert mt.relative_restitution == pytest.approx(0.17, rel=2e-2)
+    truck, car = mt.vehicles
+    # momentum: m_t dV_t = m_c dV_c, up to what the two light front interfaces (0.5 %
+    # of the car's mass each) carry at the end
+    assert truck.delta_v * 4920 == pytest.approx(car.delta_v * 3000, rel=5e-3)
+    assert car.restitution is None, "no restitution for a vehicle struck at rest"
+
+
+def test_sled_metrics_tesw_closed_form() -> None:
+    """Spring-mass occupant, no slack, TESW a = E + j t: relative motion
+    x'' + w^2 x = E + j t from rest gives x = E/w^2 (1 - cos wt) + j/w^2 (t - sin(wt)/w),
+    occupant deceleration w^2 x; the maximum in [0, T] found on a fine grid."""
+    import numpy as np
+
+    sc = scenes.load("tesw_sled_rear")
+    r = simulate(sc)
+    mt = metrics(r)
+    occ = sc.occupant
+    w = math.sqrt(occ.elements[0].k / occ.masses[0].mass)
+    e, j = sc.pulse.e, sc.pulse.j
+    t = np.linspace(0, sc.pulse.duration, 200001)
+    a = e * (1 - np.cos(w * t)) + j * (t - np.sin(w * t) / w)
+    i = int(np.argmax(a))
+    assert mt.occupant_peak_deceleration == pytest.approx(a[i], rel=5e-3)
+    assert abs(mt.occupant_peak_time - t[i]) <= 1e-4
+    # the book's Table 4.4: 33.7 g at 75 ms
+    assert mt.occupant_peak_deceleration / 9.80665 == pytest.approx(33.7, abs=0.05)
