@@ -1,0 +1,59 @@
+"""The command line, as users run it."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from mjcrash import cli, scenes
+from mjcrash.result import Result
+
+
+def test_run_writes_summary_channels_and_model(tmp_path, capsys) -> None:
+    out = tmp_path / "run"
+    assert cli.main(["run", "sedan_barrier_14mph", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "peak deceleration 13.0 g" in text and "balance error" in text
+    assert sorted(p.name for p in out.iterdir()) == ["channels.parquet", "model.xml", "summary.json"]
+    summary = json.loads((out / "summary.json").read_text())
+    veh = summary["metrics"]["vehicles"][0]
+    assert veh["dynamic_crush"] == pytest.approx(0.3064, abs=2e-4)
+    r = Result.load(out / "channels.parquet")
+    assert r["sedan/body/x"].max() == pytest.approx(veh["dynamic_crush"])
+
+
+def test_run_scene_file_and_bad_file(tmp_path, capsys) -> None:
+    scene = tmp_path / "car.toml"
+    scene.write_text(scenes.path("sedan_barrier_14mph").read_text().replace("k = ", "kk = "))
+    out = tmp_path / "o"
+    assert cli.main(["run", str(scene), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "car.toml" in err and "kk" in err and "did you mean 'k'" in err
+    assert not out.exists(), "a failed run writes nothing"
+    with pytest.raises(SystemExit, match="no such scene file"):
+        cli.main(["run", str(tmp_path / "missing.toml")])
+    with pytest.raises(SystemExit, match="no built-in scene 'frontal'"):
+        cli.main(["run", "frontal"])
+
+
+def test_scenes_lists_and_copies(tmp_path, capsys) -> None:
+    assert cli.main(["scenes", "--write", str(tmp_path / "s")]) == 0
+    text = capsys.readouterr().out
+    assert "frontal_56kph" in text and "truck_into_car" in text
+    assert (tmp_path / "s" / "frontal_56kph.toml").is_file()
+
+
+@pytest.mark.parametrize("args", [["--help"], ["run", "--help"], ["demo", "--help"],
+                                  ["scenes", "--help"]])
+def test_help(args) -> None:
+    p = subprocess.run([sys.executable, "-m", "mjcrash.cli", *args], capture_output=True,
+                       text=True, check=False)
+    assert p.returncode == 0 and "usage: mjcrash" in p.stdout
+
+
+def test_demo(tmp_path, capsys) -> None:
+    assert cli.main(["demo", "--out", str(tmp_path / "demo")]) == 0
+    assert "Mid-size car, 56 km/h" in capsys.readouterr().out
