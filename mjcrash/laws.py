@@ -121,6 +121,16 @@ def _crush_load(p: np.ndarray, x: float) -> float:
     return float(f[i] + w * (f[i + 1] - f[i]))
 
 
+def crush_loading(p: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Vectorised loading curve F(x) (N) of a packed crush law, x >= 0 beyond the gap."""
+    n = int(p[5])
+    d = p[6:6 + n]
+    f = p[6 + n:6 + 2 * n]
+    slope = max((f[n - 1] - f[n - 2]) / (d[n - 1] - d[n - 2]), 0.0)
+    x = np.asarray(x, dtype=float)
+    return np.where(x >= d[n - 1], f[n - 1] + slope * (x - d[n - 1]), np.interp(x, d, f))
+
+
 def _crush_unload(p: np.ndarray, x: float, dm: float) -> float:
     ku, expo = p[1], p[2]
     fm = _crush_load(p, dm)
@@ -249,7 +259,7 @@ def elastic_energy(p: np.ndarray, x: np.ndarray, s: np.ndarray) -> np.ndarray:
     if kind == CRUSH:
         xe = x - p[3]
         dm = np.maximum(s, xe)
-        fm = np.array([_crush_load(p, float(v)) for v in dm.ravel()]).reshape(dm.shape)
+        fm = crush_loading(p, dm)
         dp = dm - fm / p[1]
         span = np.where(dm > dp, dm - dp, 1.0)
         r = np.clip((xe - dp) / span, 0.0, 1.0)
