@@ -6,12 +6,14 @@ An installed wheel carries them as the package ``mjcrash.mjcf``; in a source che
 
 from __future__ import annotations
 
+import functools
 from importlib import resources
 from pathlib import Path
 
 import mujoco
 
 
+@functools.lru_cache(maxsize=1)
 def folder() -> Path:
     """The folder holding the MJCF templates."""
     try:
@@ -25,9 +27,15 @@ def names() -> list[str]:
     return sorted(p.name for p in folder().glob("*.xml"))
 
 
-def spec(name: str) -> mujoco.MjSpec:
-    """A fresh MjSpec parsed from template ``name`` (e.g. ``"world.xml"``)."""
+@functools.lru_cache(maxsize=None)
+def text(name: str) -> str:
+    """The MJCF text of template ``name`` (e.g. ``"world.xml"``), read once per process."""
     path = folder() / name
     if not path.is_file():
         raise FileNotFoundError(f"no MJCF template {name!r} in {folder()} (have {names()})")
-    return mujoco.MjSpec.from_file(str(path))
+    return path.read_text()
+
+
+def spec(name: str) -> mujoco.MjSpec:
+    """A fresh MjSpec parsed from template ``name`` (e.g. ``"world.xml"``)."""
+    return mujoco.MjSpec.from_string(text(name))
