@@ -1,28 +1,558 @@
-#include <mujoco/mujoco.h>
+// mjcrash.element: the crush-actuator engine plugin (actuator capability).
+//
+// One instance per plugin actuator. It implements exactly the laws of mjcrash/laws.py
+// (force, advance, pulse_accel): same arithmetic in the same order, same branches,
+// same exact-exponential update of the inner nodes. The tests hold it to that module.
+//
+// Parameters: the actuator named A reads, on every call, the model's custom numeric
+// "mjcrash/A" laid out by laws.pack / laws.pack_pulse. Nothing parameter-valued is
+// kept across calls, so several models (per-case models in mujoco.batch) may share one
+// mjData. plugin_data caches only the actuator id and the numeric id of the instance;
+// each call checks them against the model it is given (the actuator still points at
+// this instance, the numeric still bears the actuator's name) and resolves them again
+// when they do not match.
+//
+// State: NSTATE = 2 numbers per instance in plugin_state (state[0] is the law's state,
+// state[1] is unused). compute (start of a step) is a pure function of
+// (qpos, qvel, state, time): it writes actuator_force only. advance (after the
+// integration) updates the state from x0 = actuator_length (still the value of the
+// step's start) and x1 = the transmission length at the new qpos. This holds for the
+// Euler, implicit and implicitfast integrators; with RK4, actuator_length at advance
+// time comes from the last Runge-Kutta stage.
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <string.h>
-static int nstate(const mjModel* m, int instance) { return 2; }
-static int init(const mjModel* m, mjData* d, int instance) { d->plugin_data[instance] = 0; return 0; }
-static void reset(const mjModel* m, mjtNum* ps, void* pd, int instance) { ps[0] = 0; ps[1] = 0; }
-static int find_act(const mjModel* m, int instance) {
-  for (int i = 0; i < m->nu; i++) if (m->actuator_plugin[i] == instance) return i;
+
+#include <mujoco/mujoco.h>
+
+#define NSTATE 2
+#define NUMERIC_PREFIX "mjcrash/"
+#define PLUGIN_NAME "mjcrash.element"
+
+enum { CRUSH = 1, KELVIN_CONTACT = 2, MAXWELL = 3, STANDARD_SOLID = 4, BELT = 5, PULSE = 6 };
+enum { PULSE_TESW = 1, PULSE_HALFSINE = 2, PULSE_SINE = 3, PULSE_TABLE = 4 };
+
+// the double nearest pi, as Python's math.pi
+static const double PI = 3.141592653589793;
+
+// Python's builtin max(a, b) and min(a, b) for floats: the first argument unless the
+// second compares strictly greater (smaller)
+static inline double py_max(double a, double b) { return b > a ? b : a; }
+static inline double py_min(double a, double b) { return b < a ? b : a; }
+
+//---------------------------------- parameters and layout ---------------------------------------
+
+// number of parameters a packed law needs (0: bad layout); message gets the reason
+static int required_size(const mjtNum* p, int size, char* msg, size_t nmsg) {
+  if (size < 1) {
+    snprintf(msg, nmsg, "empty parameter vector");
+    return 0;
+  }
+  if (!(p[0] >= 1 && p[0] < 7)) {
+    snprintf(msg, nmsg, "unknown law kind %g (1 crush, 2 kelvin_contact, 3 maxwell, "
+             "4 standard_solid, 5 belt, 6 pulse)", p[0]);
+    return 0;
+  }
+  int kind = (int)p[0];
+  int need = 0;
+  switch (kind) {
+    case CRUSH:
+      if (size < 6) {
+        snprintf(msg, nmsg, "crush law needs at least 6 numbers, has %d", size);
+        return 0;
+      }
+      if (!(p[5] >= 2) || p[5] != floor(p[5]) || p[5] > 1e8) {
+        snprintf(msg, nmsg, "crush law needs an integer table length npts >= 2, has %g",
+                 p[5]);
+        return 0;
+      }
+      need = 6 + 2 * (int)p[5];
+      break;
+    case KELVIN_CONTACT:
+      need = 3;
+      break;
+    case MAXWELL:
+      need = 4;
+      break;
+    case STANDARD_SOLID:
+      need = 6;
+      break;
+    case BELT:
+      need = 4;
+      break;
+    case PULSE: {
+      if (size < 7) {
+        snprintf(msg, nmsg, "pulse needs at least 7 numbers, has %d", size);
+        return 0;
+      }
+      int shape = (p[2] >= 1 && p[2] < 5) ? (int)p[2] : 0;
+      if (shape < PULSE_TESW || shape > PULSE_TABLE) {
+        snprintf(msg, nmsg, "unknown pulse shape %g (1 tesw, 2 halfsine, 3 sine, 4 table)",
+                 p[2]);
+        return 0;
+      }
+      need = 7;
+      if (shape == PULSE_TABLE) {
+        if (!(p[6] >= 2) || p[6] != floor(p[6]) || p[6] > 1e8) {
+          snprintf(msg, nmsg, "table pulse needs an integer table length npts >= 2, has %g",
+                   p[6]);
+          return 0;
+        }
+        need = 7 + 2 * (int)p[6];
+      }
+      break;
+    }
+    default:
+      snprintf(msg, nmsg, "unknown law kind %g (1 crush, 2 kelvin_contact, 3 maxwell, "
+               "4 standard_solid, 5 belt, 6 pulse)", p[0]);
+      return 0;
+  }
+  if (size < need) {
+    snprintf(msg, nmsg, "law kind %d needs %d numbers, has %d", kind, need, size);
+    return 0;
+  }
+  return need;
+}
+
+//---------------------------------- instance resolution -----------------------------------------
+
+// plugin_data[instance] packs (actuator id + 1) in the low and (numeric id + 1) in the
+// high 32 bits; 0: not resolved
+static inline uintptr_t pack_ids(int act, int num) {
+  return (uintptr_t)(uint32_t)(act + 1) | ((uintptr_t)(uint32_t)(num + 1) << 32);
+}
+
+// does numeric id num bear the name "mjcrash/<name of actuator act>" in m
+static int numeric_matches(const mjModel* m, int act, int num) {
+  if (num < 0 || num >= m->nnumeric) {
+    return 0;
+  }
+  const char* nname = m->names + m->name_numericadr[num];
+  const char* aname = m->names + m->name_actuatoradr[act];
+  size_t np = sizeof(NUMERIC_PREFIX) - 1;
+  return strncmp(nname, NUMERIC_PREFIX, np) == 0 && strcmp(nname + np, aname) == 0;
+}
+
+// actuator of the instance in m, -1 if none
+static int find_actuator(const mjModel* m, int instance) {
+  for (int i = 0; i < m->nactuator; i++) {
+    if (m->actuator_plugin[i] == instance) {
+      return i;
+    }
+  }
   return -1;
 }
-static void compute(const mjModel* m, mjData* d, int instance, int bit) {
-  int i = find_act(m, instance);
-  const mjtNum* g = m->actuator_gainprm + i*mjNGAIN;
-  mjtNum L = d->actuator_length[i];
-  d->actuator_force[i] = (L > 0) ? -g[0]*L : 0;
+
+// resolve (actuator, numeric) of the instance in m without a cache; 0 on success,
+// else -1 with the reason in msg
+static int resolve(const mjModel* m, int instance, int* act, int* num, char* msg,
+                   size_t nmsg) {
+  *act = find_actuator(m, instance);
+  *num = -1;
+  if (*act < 0) {
+    snprintf(msg, nmsg, "plugin instance '%s' (id %d) is attached to no actuator",
+             m->names + m->name_pluginadr[instance], instance);
+    return -1;
+  }
+  const char* aname = m->names + m->name_actuatoradr[*act];
+  if (!aname[0]) {
+    snprintf(msg, nmsg, "actuator %d has no name (its parameters are the numeric '"
+             NUMERIC_PREFIX "<actuator name>')", *act);
+    return -1;
+  }
+  char name[1024];
+  int len = snprintf(name, sizeof(name), NUMERIC_PREFIX "%s", aname);
+  if (len < 0 || (size_t)len >= sizeof(name)) {
+    snprintf(msg, nmsg, "actuator '%.200s...': name too long", aname);
+    return -1;
+  }
+  *num = mj_name2id(m, mjOBJ_NUMERIC, name);
+  if (*num < 0) {
+    snprintf(msg, nmsg, "actuator '%s': no custom numeric '%s' holds its parameters",
+             aname, name);
+    return -1;
+  }
+  return 0;
 }
-static void advance(const mjModel* m, mjData* d, int instance) {
-  int i = find_act(m, instance);
-  mjtNum* s = d->plugin_state + m->plugin_stateadr[instance];
-  if (d->actuator_length[i] > s[0]) s[0] = d->actuator_length[i];
-  s[1] += 1;
+
+// cached (actuator, numeric) of the instance, checked against m and re-resolved when
+// stale; 0 on success
+static int instance_ids(const mjModel* m, mjData* d, int instance, int* act, int* num) {
+  uintptr_t c = d->plugin_data[instance];
+  int a = (int)(uint32_t)(c & 0xffffffffu) - 1;
+  int n = (int)(uint32_t)(c >> 32) - 1;
+  if (c && a >= 0 && a < m->nactuator && m->actuator_plugin[a] == instance &&
+      numeric_matches(m, a, n)) {
+    *act = a;
+    *num = n;
+    return 0;
+  }
+  char msg[1400];
+  if (resolve(m, instance, &a, &n, msg, sizeof(msg))) {
+    d->plugin_data[instance] = 0;
+    mju_warning(PLUGIN_NAME ": %s", msg);
+    return -1;
+  }
+  d->plugin_data[instance] = pack_ids(a, n);
+  *act = a;
+  *num = n;
+  return 0;
 }
-mjPLUGIN_LIB_INIT(mjcrash.element) {
-  mjpPlugin p; mjp_defaultPlugin(&p);
-  p.name = "mjcrash.element"; p.capabilityflags |= mjPLUGIN_ACTUATOR;
-  p.nattribute = 0; p.attributes = NULL;
-  p.nstate = nstate; p.init = init; p.reset = reset; p.compute = compute; p.advance = advance;
-  mjp_registerPlugin(&p);
+
+// the parameter vector of the instance, NULL (with a warning) if it cannot be found or
+// has a bad layout
+static const mjtNum* instance_params(const mjModel* m, mjData* d, int instance, int* act) {
+  int num;
+  if (instance_ids(m, d, instance, act, &num)) {
+    return NULL;
+  }
+  const mjtNum* p = m->numeric_data + m->numeric_adr[num];
+  char msg[256];
+  if (!required_size(p, m->numeric_size[num], msg, sizeof(msg))) {
+    mju_warning(PLUGIN_NAME ": actuator '%s', numeric '" NUMERIC_PREFIX "%s': %s",
+                m->names + m->name_actuatoradr[*act], m->names + m->name_actuatoradr[*act],
+                msg);
+    return NULL;
+  }
+  return p;
+}
+
+//---------------------------------- laws (laws.py) ----------------------------------------------
+
+// loading curve F(x), x >= 0 beyond the gap; last slope beyond the table (_crush_load)
+static double crush_load(const mjtNum* p, double x) {
+  int n = (int)p[5];
+  const mjtNum* d = p + 6;
+  const mjtNum* f = p + 6 + n;
+  if (x >= d[n - 1]) {
+    double slope = py_max((f[n - 1] - f[n - 2]) / (d[n - 1] - d[n - 2]), 0.0);
+    return f[n - 1] + slope * (x - d[n - 1]);
+  }
+  // numpy.searchsorted(d, x, side="right") - 1: the last i with d[i] <= x
+  int lo = 0, hi = n;
+  while (lo < hi) {
+    int mid = lo + (hi - lo) / 2;
+    if (x < d[mid]) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  int i = lo - 1;
+  if (i < 0) i = 0;
+  if (i > n - 2) i = n - 2;
+  double w = (x - d[i]) / (d[i + 1] - d[i]);
+  return f[i] + w * (f[i + 1] - f[i]);
+}
+
+// unloading / reloading path below the maximum crush dm (_crush_unload)
+static double crush_unload(const mjtNum* p, double x, double dm) {
+  double ku = p[1], expo = p[2];
+  double fm = crush_load(p, dm);
+  if (fm <= 0.0) {
+    return 0.0;
+  }
+  double dp = dm - fm / ku;
+  if (x <= dp) {
+    return 0.0;
+  }
+  double r = (x - dp) / (dm - dp);
+  return fm * (expo == 1.0 ? r : pow(r, expo));
+}
+
+// numpy.interp(t, tt, aa) for tt[0] <= t <= tt[n-1] (numpy's arithmetic)
+static double interp(double t, const mjtNum* tt, const mjtNum* aa, int n) {
+  if (t == tt[n - 1]) {
+    return aa[n - 1];
+  }
+  // the last j with tt[j] <= t
+  int lo = 0, hi = n;
+  while (lo < hi) {
+    int mid = lo + (hi - lo) / 2;
+    if (t < tt[mid]) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  int j = lo - 1;
+  if (j < 0) j = 0;
+  if (j > n - 2) j = n - 2;
+  if (tt[j] == t) {
+    return aa[j];
+  }
+  double slope = (aa[j + 1] - aa[j]) / (tt[j + 1] - tt[j]);
+  double a = slope * (t - tt[j]) + aa[j];
+  if (isnan(a)) {
+    a = slope * (t - tt[j + 1]) + aa[j + 1];
+    if (isnan(a) && aa[j] == aa[j + 1]) {
+      a = aa[j];
+    }
+  }
+  return a;
+}
+
+// sled deceleration a(t) of a packed pulse (pulse_accel)
+static double pulse_accel(const mjtNum* p, double t) {
+  int shape = (int)p[2];
+  double p1 = p[3], p2 = p[4], p3 = p[5];
+  if (t < 0.0) {
+    return 0.0;
+  }
+  switch (shape) {
+    case PULSE_TESW:
+      return t <= p3 ? p1 + p2 * t : 0.0;
+    case PULSE_HALFSINE:
+      return t <= p2 ? p1 * sin(PI * t / p2) : 0.0;
+    case PULSE_SINE:
+      return t <= p3 ? p1 * sin(2.0 * PI * p2 * t) : 0.0;
+    case PULSE_TABLE: {
+      int n = (int)p[6];
+      const mjtNum* tt = p + 7;
+      const mjtNum* aa = p + 7 + n;
+      if (t < tt[0] || t > tt[n - 1]) {
+        return 0.0;
+      }
+      return interp(t, tt, aa, n);
+    }
+    default:
+      return 0.0;  // rejected by required_size
+  }
+}
+
+// element force F (>= 0 resists engagement) at deflection x, rate v (force)
+static double law_force(const mjtNum* p, double x, double v, const mjtNum* state, double t) {
+  int kind = (int)p[0];
+  switch (kind) {
+    case CRUSH: {
+      double xe = x - p[3];
+      if (xe < 0.0) {
+        return 0.0;
+      }
+      double dm = state[0];
+      if (xe >= dm) {
+        double f = crush_load(p, xe);
+        if (v > 0.0) {
+          f += p[4] * v;
+        }
+        return f;
+      }
+      return crush_unload(p, xe, dm);
+    }
+    case KELVIN_CONTACT:
+      if (x < 0.0) {  // in contact from x = 0: a closing impact starts at F = c v
+        return 0.0;
+      }
+      return py_max(0.0, p[1] * x + p[2] * v);
+    case MAXWELL: {
+      double e = x - state[0];
+      if (p[3] != 0.0 && e < 0.0) {
+        return 0.0;
+      }
+      return p[1] * e;
+    }
+    case STANDARD_SOLID: {
+      double k1 = p[1], k2 = p[2], form = p[4], contact = p[5];
+      double s = state[0];
+      if (form == 1.0) {
+        double f1 = k1 * x;
+        double f2 = k2 * (x - s);
+        if (contact != 0.0) {
+          f1 = py_max(f1, 0.0);
+          f2 = py_max(f2, 0.0);
+        }
+        return f1 + f2;
+      }
+      double e = x - s;
+      if (contact != 0.0 && e < 0.0) {
+        return 0.0;
+      }
+      return k2 * e;
+    }
+    case BELT: {
+      double e = x - p[2] - state[0];
+      if (e <= 0.0) {
+        return 0.0;
+      }
+      return py_min(p[1] * e, p[3]);
+    }
+    case PULSE:
+      return p[1] * pulse_accel(p, t);
+    default:
+      return 0.0;  // rejected by required_size
+  }
+}
+
+// exact s(h) of tau ds/dt = beta x(t) - s with x linear from x0 to x1 (_relax)
+static double relax(double s0, double x0, double x1, double h, double tau, double beta) {
+  double r = (x1 - x0) / h;
+  double decay = exp(-h / tau);
+  return beta * x1 - beta * r * tau + (s0 - beta * x0 + beta * r * tau) * decay;
+}
+
+// state after a step of h in which x went linearly from x0 to x1 (advance)
+static void law_advance(const mjtNum* p, double x0, double x1, double h, mjtNum* s) {
+  int kind = (int)p[0];
+  if (kind == CRUSH) {
+    s[0] = py_max(s[0], x1 - p[3]);
+  } else if (kind == MAXWELL) {
+    double k = p[1], c = p[2], contact = p[3];
+    if (!(contact != 0.0 && x0 - s[0] < 0.0)) {
+      s[0] = relax(s[0], x0, x1, h, c / k, 1.0);
+    }
+  } else if (kind == STANDARD_SOLID) {
+    double k1 = p[1], k2 = p[2], c = p[3], form = p[4], contact = p[5];
+    int engaged = !(contact != 0.0 && x0 - s[0] < 0.0);
+    if (form == 1.0) {
+      if (engaged) {
+        s[0] = relax(s[0], x0, x1, h, c / k2, 1.0);
+      }
+    } else if (engaged) {
+      s[0] = relax(s[0], x0, x1, h, c / (k1 + k2), k2 / (k1 + k2));
+    } else {  // Kelvin unit relaxes freely: c ds/dt = -k1 s
+      s[0] = s[0] * exp(-h * k1 / c);
+    }
+  } else if (kind == BELT) {
+    double k = p[1], slack = p[2], limit = p[3];
+    if (k * (x1 - slack - s[0]) > limit) {
+      s[0] = x1 - slack - limit / k;
+    }
+  }
+}
+
+//---------------------------------- transmission ------------------------------------------------
+
+// why the transmission of actuator i cannot carry a stateful law (NULL: it can)
+static const char* transmission_problem(const mjModel* m, int i) {
+  int trntype = m->actuator_trntype[i];
+  int id = m->actuator_trnid[2 * i];
+  if (m->actuator_outnum[i] != 1) {
+    return "the actuator must have exactly one force output";
+  }
+  if (trntype == mjTRN_JOINT) {
+    int jt = m->jnt_type[id];
+    if (jt != mjJNT_SLIDE && jt != mjJNT_HINGE) {
+      return "a joint transmission must act on a slide or hinge joint";
+    }
+    return NULL;
+  }
+  if (trntype == mjTRN_TENDON) {
+    int adr = m->tendon_adr[id], num = m->tendon_num[id];
+    for (int w = adr; w < adr + num; w++) {
+      if (m->wrap_type[w] != mjWRAP_JOINT) {
+        return "the tendon must be a fixed tendon (joint coefficients only)";
+      }
+    }
+    return NULL;
+  }
+  return "the transmission must be a fixed tendon or a slide/hinge joint";
+}
+
+// transmission length of actuator i at the current qpos, as mj_tendon and
+// mj_transmission compute it
+static double length_now(const mjModel* m, const mjData* d, int i) {
+  int id = m->actuator_trnid[2 * i];
+  double gear = m->actuator_gear[6 * m->actuator_outadr[i]];
+  if (m->actuator_trntype[i] == mjTRN_JOINT) {
+    return d->qpos[m->jnt_qposadr[id]] * gear;
+  }
+  double len = 0;
+  int adr = m->tendon_adr[id], num = m->tendon_num[id];
+  for (int w = adr; w < adr + num; w++) {
+    len += m->wrap_prm[w] * d->qpos[m->jnt_qposadr[m->wrap_objid[w]]];
+  }
+  return len * gear;
+}
+
+//---------------------------------- plugin callbacks --------------------------------------------
+
+static int element_nstate(const mjModel* m, int instance) {
+  return NSTATE;
+}
+
+static int element_init(const mjModel* m, mjData* d, int instance) {
+  d->plugin_data[instance] = 0;
+  char msg[1400];
+  int act, num;
+  if (resolve(m, instance, &act, &num, msg, sizeof(msg))) {
+    mju_warning(PLUGIN_NAME ": %s", msg);
+    return -1;
+  }
+  const char* aname = m->names + m->name_actuatoradr[act];
+  const mjtNum* p = m->numeric_data + m->numeric_adr[num];
+  char why[256];
+  if (!required_size(p, m->numeric_size[num], why, sizeof(why))) {
+    mju_warning(PLUGIN_NAME ": actuator '%s', numeric '" NUMERIC_PREFIX "%s': %s", aname,
+                aname, why);
+    return -1;
+  }
+  if ((int)p[0] != PULSE) {
+    const char* problem = transmission_problem(m, act);
+    if (problem) {
+      mju_warning(PLUGIN_NAME ": actuator '%s': %s", aname, problem);
+      return -1;
+    }
+  }
+  d->plugin_data[instance] = pack_ids(act, num);
+  return 0;
+}
+
+static void element_reset(const mjModel* m, mjtNum* plugin_state, void* plugin_data,
+                          int instance) {
+  for (int j = 0; j < NSTATE; j++) {
+    plugin_state[j] = 0;
+  }
+}
+
+static void element_compute(const mjModel* m, mjData* d, int instance, int capability_bit) {
+  if (!(capability_bit & mjPLUGIN_ACTUATOR)) {
+    return;
+  }
+  int i;
+  const mjtNum* p = instance_params(m, d, instance, &i);
+  if (!p) {
+    return;
+  }
+  int out = m->actuator_outadr[i];
+  const mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
+  double f = law_force(p, d->actuator_length[out], d->actuator_velocity[out], state, d->time);
+  d->actuator_force[out] = (int)p[0] == PULSE ? f : -f;
+}
+
+static void element_advance(const mjModel* m, mjData* d, int instance) {
+  int i;
+  const mjtNum* p = instance_params(m, d, instance, &i);
+  if (!p) {
+    return;
+  }
+  int kind = (int)p[0];
+  if (kind == KELVIN_CONTACT || kind == PULSE) {
+    return;  // stateless
+  }
+  const char* problem = transmission_problem(m, i);  // checked again: m may be new
+  if (problem) {
+    mju_warning(PLUGIN_NAME ": actuator '%s': %s", m->names + m->name_actuatoradr[i],
+                problem);
+    return;
+  }
+  double x0 = d->actuator_length[m->actuator_outadr[i]];
+  double x1 = length_now(m, d, i);
+  law_advance(p, x0, x1, m->opt.timestep, d->plugin_state + m->plugin_stateadr[instance]);
+}
+
+mjPLUGIN_LIB_INIT(mjcrash_element) {
+  mjpPlugin plugin;
+  mjp_defaultPlugin(&plugin);
+  plugin.name = PLUGIN_NAME;
+  plugin.capabilityflags |= mjPLUGIN_ACTUATOR;
+  plugin.nattribute = 0;
+  plugin.attributes = NULL;
+  plugin.nstate = element_nstate;
+  plugin.init = element_init;
+  plugin.reset = element_reset;
+  plugin.compute = element_compute;
+  plugin.advance = element_advance;
+  mjp_registerPlugin(&plugin);
 }
