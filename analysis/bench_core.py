@@ -89,7 +89,10 @@ TOPOLOGY = {
     "rear_rails": ("crush", "rails", "cabin"),
     "engine_stack": ("crush", "barrier", "engine"),
     "engine_mounts": ("kelvin", "engine", "cabin"),
+    "bumper_damping": ("damper", "bumper", "rails"),
+    "rail_damping": ("damper", "rails", "cabin"),
     "belt": ("belt", "occupant", "cabin"),
+    "seat_back": ("kelvin", "occupant", "cabin"),
 }
 MASSES = ("bumper", "rails", "engine", "cabin", "occupant")
 
@@ -126,6 +129,10 @@ class Frontal:
     k_belt: float  # N/m
     slack: float  # m
     limit: float  # N
+    c_bumper: float  # N s/m, bumper -> rails damper
+    c_rails: float  # N s/m, rails -> cabin damper
+    k_seat: float  # N/m, seat back (contact Kelvin, occupant -> cabin)
+    c_seat: float  # N s/m
 
 
 def frontal(built: BuiltModel) -> Frontal:
@@ -153,11 +160,14 @@ def frontal(built: BuiltModel) -> Frontal:
     belt = elements["belt"]
     assert isinstance(mount, Kelvin) and not mount.contact
     assert isinstance(belt, Belt) and belt.load_limit is not None
+    seat = elements["seat_back"]
+    assert isinstance(seat, Kelvin) and seat.contact
     return Frontal(
         h=built.timestep, nstep=nsteps(built), stride=built.output_stride,
         speed=float(sc.speed), mass=tuple(float(m.mass) for m in veh.masses),  # type: ignore[attr-defined]
         crush=crush, k_mount=mount.k, c_mount=mount.c, k_belt=belt.k, slack=belt.slack,
-        limit=float(belt.load_limit))
+        limit=float(belt.load_limit), c_bumper=elements["bumper_damping"].c,  # type: ignore[attr-defined]
+        c_rails=elements["rail_damping"].c, k_seat=seat.k, c_seat=seat.c)  # type: ignore[attr-defined]
 
 
 def load_force(t: Table, x: float) -> float:
@@ -174,7 +184,7 @@ def load_force(t: Table, x: float) -> float:
 
 def crush_force(t: Table, xe: float, v: float, dm: float) -> float:
     """Crush element force (N) at engaged deflection xe (m), rate v, max crush dm."""
-    if xe <= 0.0:
+    if xe < 0.0:
         return 0.0
     if xe >= dm:
         f = load_force(t, xe)
@@ -207,6 +217,7 @@ def python_loop(p: Frontal) -> tuple[float, float]:
     ib, ir, ie, ic, io = (1.0 / m for m in p.mass)
     km, cm = p.k_mount, p.c_mount
     kb, slack, limit = p.k_belt, p.slack, p.limit
+    cbd, crd, ks, cs = p.c_bumper, p.c_rails, p.k_seat, p.c_seat
     ub = ur = ue = uc = uo = 0.0
     vb = vr = ve = vc = vo = p.speed
     dm1 = dm2 = dm3 = dm4 = 0.0
@@ -222,17 +233,21 @@ def python_loop(p: Frontal) -> tuple[float, float]:
         fk = km * (uc - ue) + cm * (vc - ve)  # engine mounts (bilateral Kelvin)
         e = uo - uc - slack - pay  # belt elongation beyond slack and payout
         fb = 0.0 if e <= 0.0 else min(kb * e, limit)
-        ac = (fb - f3 - fk) * ic
+        fd2 = cbd * (vr - vb)  # bumper -> rails damper
+        fd3 = crd * (vc - vr)  # rails -> cabin damper
+        xs = uc - uo  # seat back compression (contact Kelvin)
+        fs = 0.0 if xs < 0.0 else max(0.0, ks * xs + cs * (vc - vo))
+        ac = (fb - f3 - fd3 - fk - fs) * ic
         if -ac > peak and k % stride == 0:
             peak = -ac
         if uc > crush and k % stride == 0:
             crush = uc
         # semi-implicit Euler
-        vb += h * ((f2 - f1) * ib)
-        vr += h * ((f3 - f2) * ir)
+        vb += h * ((f2 + fd2 - f1) * ib)
+        vr += h * ((f3 + fd3 - f2 - fd2) * ir)
         ve += h * ((fk - f4) * ie)
         vc += h * ac
-        vo += h * (-fb * io)
+        vo += h * ((fs - fb) * io)
         ub += h * vb
         ur += h * vr
         ue += h * ve
@@ -268,6 +283,7 @@ def make_rhs(p: Frontal) -> Callable[[float, np.ndarray], list[float]]:
     ib, ir, ie, ic, io = (1.0 / m for m in p.mass)
     km, cm = p.k_mount, p.c_mount
     kb, slack, limit = p.k_belt, p.slack, p.limit
+    cbd, crd, ks, cs = p.c_bumper, p.c_rails, p.k_seat, p.c_seat
 
     def crush(t: Table, xe: float, v: float, dm: float) -> tuple[float, float]:
         f = crush_force(t, xe, v, dm)
@@ -281,6 +297,10 @@ def make_rhs(p: Frontal) -> Callable[[float, np.ndarray], list[float]]:
         f3, g3 = crush(t3, uc - ur, vc - vr, dm3)
         f4, g4 = crush(t4, ue - gap4, ve, dm4)
         fk = km * (uc - ue) + cm * (vc - ve)
+        fd2 = cbd * (vr - vb)
+        fd3 = crd * (vc - vr)
+        xs = uc - uo
+        fs = 0.0 if xs < 0.0 else max(0.0, ks * xs + cs * (vc - vo))
         e = uo - uc - slack - pay
         fb = 0.0 if e <= 0.0 else kb * e
         gp = 0.0
@@ -288,8 +308,8 @@ def make_rhs(p: Frontal) -> Callable[[float, np.ndarray], list[float]]:
             fb = limit
             gp = max(0.0, vo - vc)  # pays out while at the limit
         return [vb, vr, ve, vc, vo,
-                (f2 - f1) * ib, (f3 - f2) * ir, (fk - f4) * ie, (fb - f3 - fk) * ic,
-                -fb * io, g1, g2, g3, g4, gp]
+                (f2 + fd2 - f1) * ib, (f3 + fd3 - f2 - fd2) * ir, (fk - f4) * ie,
+                (fb - f3 - fd3 - fk - fs) * ic, (fs - fb) * io, g1, g2, g3, g4, gp]
 
     return rhs
 

@@ -75,20 +75,22 @@ def nsteps(built: BuiltModel) -> int:
 def record(built: BuiltModel) -> Steps:
     """Run the model from its impact keyframe and record every step."""
     n = nsteps(built)
-    batch = mujoco.batch.Batch(built.model, nsim=1, nthread=1)
+    m = built.model
+    batch = mujoco.batch.Batch(m, nsim=1, nthread=1)
     batch.reset(keyframe=[0])
-    init = mujoco.MjData(built.model)
-    mujoco.mj_resetDataKeyframe(built.model, init, 0)
+    # the state the rollout starts from: the impact keyframe, law states at zero
+    qpos0, qvel0 = m.key_qpos[0], m.key_qvel[0]
+    state0 = np.zeros(m.npluginstate)
     out = batch.rollout(n + 1, record=RECORD)
     warn = np.array(batch.warning[0, :, 1])  # (lastinfo, number) per warning kind
     return Steps(
-        qpos=np.vstack([init.qpos[None, :], out["qpos"][0, :n]]),
-        qvel=np.vstack([init.qvel[None, :], out["qvel"][0]]),
+        qpos=np.vstack([qpos0[None, :], out["qpos"][0, :n]]),
+        qvel=np.vstack([qvel0[None, :], out["qvel"][0]]),
         qacc=out["qacc"][0],
         ten_length=out["ten_length"][0],
         actuator_force=out["actuator_force"][0],
-        plugin_state=np.vstack([init.plugin_state[None, :], out[RECORD[-1]][0, :n]]),
-        time=np.concatenate([[init.time], out[TIME][0, :n, 0]]),
+        plugin_state=np.vstack([state0[None, :], out[RECORD[-1]][0, :n]]),
+        time=np.concatenate([[m.key_time[0]], out[TIME][0, :n, 0]]),
         warnings=warn,
     )
 
