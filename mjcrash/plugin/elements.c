@@ -23,6 +23,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <mujoco/mujoco.h>
@@ -118,22 +119,16 @@ static int required_size(const mjtNum* p, int size, char* msg, size_t nmsg) {
 
 //---------------------------------- instance resolution -----------------------------------------
 
-// plugin_data[instance] packs (actuator id + 1) in the low and (numeric id + 1) in the
-// high 32 bits; 0: not resolved
-static inline uintptr_t pack_ids(int act, int num) {
-  return (uintptr_t)(uint32_t)(act + 1) | ((uintptr_t)(uint32_t)(num + 1) << 32);
-}
-
-// does numeric id num bear the name "mjcrash/<name of actuator act>" in m
-static int numeric_matches(const mjModel* m, int act, int num) {
-  if (num < 0 || num >= m->nnumeric) {
-    return 0;
-  }
-  const char* nname = m->names + m->name_numericadr[num];
-  const char* aname = m->names + m->name_actuatoradr[act];
-  size_t np = sizeof(NUMERIC_PREFIX) - 1;
-  return strncmp(nname, NUMERIC_PREFIX, np) == 0 && strcmp(nname + np, aname) == 0;
-}
+// plugin_data[instance] points to a Cache: the model it was last verified against and
+// the (actuator, numeric) ids found in it. The ids are verified (names, layout,
+// transmission) whenever the model differs from the cached one, so several models may
+// share one mjData (mujoco.batch, rollout); parameter values are always read from the
+// model. A model freed while its mjData lives on is outside the API's contract.
+typedef struct {
+  const mjModel* m;
+  int act;
+  int num;
+} Cache;
 
 // actuator of the instance in m, -1 if none
 static int find_actuator(const mjModel* m, int instance) {
@@ -177,46 +172,52 @@ static int resolve(const mjModel* m, int instance, int* act, int* num, char* msg
   return 0;
 }
 
-// cached (actuator, numeric) of the instance, checked against m and re-resolved when
-// stale; 0 on success
-static int instance_ids(const mjModel* m, mjData* d, int instance, int* act, int* num) {
-  uintptr_t c = d->plugin_data[instance];
-  int a = (int)(uint32_t)(c & 0xffffffffu) - 1;
-  int n = (int)(uint32_t)(c >> 32) - 1;
-  if (c && a >= 0 && a < m->nactuator && m->actuator_plugin[a] == instance &&
-      numeric_matches(m, a, n)) {
-    *act = a;
-    *num = n;
-    return 0;
-  }
-  char msg[1400];
-  if (resolve(m, instance, &a, &n, msg, sizeof(msg))) {
-    d->plugin_data[instance] = 0;
-    mju_warning(PLUGIN_NAME ": %s", msg);
+static const char* transmission_problem(const mjModel* m, int i);
+
+// verify (actuator, numeric) of the instance in m: names, parameter layout and, for
+// stateful kinds, the transmission; 0 on success, else -1 with the reason in msg
+static int verify(const mjModel* m, int instance, int* act, int* num, char* msg, size_t nmsg) {
+  if (resolve(m, instance, act, num, msg, nmsg)) {
     return -1;
   }
-  d->plugin_data[instance] = pack_ids(a, n);
-  *act = a;
-  *num = n;
+  const char* aname = m->names + m->name_actuatoradr[*act];
+  const mjtNum* p = m->numeric_data + m->numeric_adr[*num];
+  char why[256];
+  if (!required_size(p, m->numeric_size[*num], why, sizeof(why))) {
+    snprintf(msg, nmsg, "actuator '%s', numeric '" NUMERIC_PREFIX "%s': %s", aname, aname, why);
+    return -1;
+  }
+  if ((int)p[0] != PULSE) {
+    const char* problem = transmission_problem(m, *act);
+    if (problem) {
+      snprintf(msg, nmsg, "actuator '%s': %s", aname, problem);
+      return -1;
+    }
+  }
   return 0;
 }
 
-// the parameter vector of the instance, NULL (with a warning) if it cannot be found or
-// has a bad layout
+// the parameter vector of the instance and its actuator id; NULL (with a warning) if m
+// is not the verified model and fails verification
 static const mjtNum* instance_params(const mjModel* m, mjData* d, int instance, int* act) {
-  int num;
-  if (instance_ids(m, d, instance, act, &num)) {
+  Cache* c = (Cache*)d->plugin_data[instance];
+  if (!c) {
     return NULL;
   }
-  const mjtNum* p = m->numeric_data + m->numeric_adr[num];
-  char msg[256];
-  if (!required_size(p, m->numeric_size[num], msg, sizeof(msg))) {
-    mju_warning(PLUGIN_NAME ": actuator '%s', numeric '" NUMERIC_PREFIX "%s': %s",
-                m->names + m->name_actuatoradr[*act], m->names + m->name_actuatoradr[*act],
-                msg);
-    return NULL;
+  if (c->m != m) {
+    char msg[1400];
+    int a, n;
+    if (verify(m, instance, &a, &n, msg, sizeof(msg))) {
+      c->m = NULL;
+      mju_warning(PLUGIN_NAME ": %s", msg);
+      return NULL;
+    }
+    c->m = m;
+    c->act = a;
+    c->num = n;
   }
-  return p;
+  *act = c->act;
+  return m->numeric_data + m->numeric_adr[c->num];
 }
 
 //---------------------------------- laws (laws.py) ----------------------------------------------
@@ -476,27 +477,37 @@ static int element_init(const mjModel* m, mjData* d, int instance) {
   d->plugin_data[instance] = 0;
   char msg[1400];
   int act, num;
-  if (resolve(m, instance, &act, &num, msg, sizeof(msg))) {
+  if (verify(m, instance, &act, &num, msg, sizeof(msg))) {
     mju_warning(PLUGIN_NAME ": %s", msg);
     return -1;
   }
-  const char* aname = m->names + m->name_actuatoradr[act];
-  const mjtNum* p = m->numeric_data + m->numeric_adr[num];
-  char why[256];
-  if (!required_size(p, m->numeric_size[num], why, sizeof(why))) {
-    mju_warning(PLUGIN_NAME ": actuator '%s', numeric '" NUMERIC_PREFIX "%s': %s", aname,
-                aname, why);
+  Cache* c = (Cache*)malloc(sizeof(Cache));
+  if (!c) {
+    mju_warning(PLUGIN_NAME ": out of memory");
     return -1;
   }
-  if ((int)p[0] != PULSE) {
-    const char* problem = transmission_problem(m, act);
-    if (problem) {
-      mju_warning(PLUGIN_NAME ": actuator '%s': %s", aname, problem);
-      return -1;
-    }
-  }
-  d->plugin_data[instance] = pack_ids(act, num);
+  c->m = m;
+  c->act = act;
+  c->num = num;
+  d->plugin_data[instance] = (uintptr_t)c;
   return 0;
+}
+
+static void element_destroy(mjData* d, int instance) {
+  free((void*)d->plugin_data[instance]);
+  d->plugin_data[instance] = 0;
+}
+
+static void element_copy(mjData* dest, const mjModel* m, const mjData* src, int instance) {
+  const Cache* from = (const Cache*)src->plugin_data[instance];
+  Cache* c = (Cache*)malloc(sizeof(Cache));
+  if (c && from) {
+    *c = *from;
+  } else if (c) {
+    c->m = NULL;  // verified on first use
+    c->act = c->num = -1;
+  }
+  dest->plugin_data[instance] = (uintptr_t)c;
 }
 
 static void element_reset(const mjModel* m, mjtNum* plugin_state, void* plugin_data,
@@ -531,12 +542,6 @@ static void element_advance(const mjModel* m, mjData* d, int instance) {
   if (kind == KELVIN_CONTACT || kind == PULSE) {
     return;  // stateless
   }
-  const char* problem = transmission_problem(m, i);  // checked again: m may be new
-  if (problem) {
-    mju_warning(PLUGIN_NAME ": actuator '%s': %s", m->names + m->name_actuatoradr[i],
-                problem);
-    return;
-  }
   double x0 = d->actuator_length[m->actuator_outadr[i]];
   double x1 = length_now(m, d, i);
   law_advance(p, x0, x1, m->opt.timestep, d->plugin_state + m->plugin_stateadr[instance]);
@@ -551,6 +556,8 @@ mjPLUGIN_LIB_INIT(mjcrash_element) {
   plugin.attributes = NULL;
   plugin.nstate = element_nstate;
   plugin.init = element_init;
+  plugin.destroy = element_destroy;
+  plugin.copy = element_copy;
   plugin.reset = element_reset;
   plugin.compute = element_compute;
   plugin.advance = element_advance;
