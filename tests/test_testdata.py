@@ -1,0 +1,358 @@
+"""mjcrash.testdata: the NHTSA reader on test 10146, the ISO-MME round trip, the
+export of a Result, and the errors for malformed files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mjcrash import testdata as T
+from mjcrash.units import G0, KPH, MM
+
+DATA = Path(__file__).resolve().parents[1] / "shared" / "data" / "nhtsa" / "v10146"
+if not DATA.is_dir():
+    DATA = Path("/work/shared/data/nhtsa/v10146")
+
+needs_10146 = pytest.mark.skipif(not DATA.is_dir(), reason="NHTSA test 10146 not available")
+
+
+@pytest.fixture(scope="module")
+def camry() -> T.TestData:
+    if not DATA.is_dir():
+        pytest.skip("NHTSA test 10146 not available")
+    return T.read_nhtsa(DATA)
+
+
+# ---------------------------------------------------------------------------------
+# NHTSA 10146
+
+
+@needs_10146
+def test_10146_header(camry):
+    assert camry.test_number == "10146"
+    assert camry.source_format == "NHTSA EV5"
+    assert camry.title == "NCAP - 2018 TOYOTA CAMRY LE 4-DOOR SEDAN"
+    assert (camry.test_type, camry.configuration) == ("NCA", "VTB")
+    assert camry.date == "03/OCT/2017" and camry.laboratory == "MGA"
+    assert camry.impact_speed == pytest.approx(57.09 * KPH, rel=1e-15), "CLSSPD 57.09 km/h"
+    assert camry.vehicle_mass == 1719.0, "VEHTWT"
+    assert (camry.make, camry.model, camry.year) == ("TOYOTA", "CAMRY LE", 2018)
+    v = camry.vehicle
+    assert v.vin == "JTNB11HK8J3028996" and v.speed == pytest.approx(57.09 * KPH)
+    assert v.attributes["CURBWT"] == "1514" and v.attributes["CRHDST"] == "518"
+    assert camry.barrier == "ADVANCED RESEARCH LOAD CELL BARRIER"
+    assert camry.attributes["TEST.TSTREF"] == "BT17100331"
+    assert camry.attributes["OCCUPANT.01.HIC"] == "140"
+
+
+@needs_10146
+def test_10146_channel_093(camry):
+    ch = camry.channel(93)
+    assert ch.description == "LEFT REAR SEAT CROSSMEMBER X"
+    assert ch.location == "LEFT REAR SEAT CROSSMEMBER"
+    assert ch.axis == "X" and ch.attributes["AXIS"] == "XG"
+    assert (ch.unit, ch.si_unit) == ("G'S", "m/s^2")
+    assert ch.sample_rate == pytest.approx(10_000.0, rel=1e-12) and ch.dt == 1e-4
+    assert ch.t_start == -0.05 and ch.n_samples == 3500
+    assert ch.time[-1] == pytest.approx(0.2999, abs=1e-12)
+    assert ch.values[0] == pytest.approx(0.114681 * G0, rel=1e-15), "first sample, in m/s^2"
+    assert ch.values[-1] == pytest.approx(-0.204469 * G0, rel=1e-15), "last sample"
+    assert ch.filter_class is None and ch.status == "AM"
+    assert ch.code == "10SECMLERE00ACX0"
+    assert not ch.values.flags.writeable
+
+
+@needs_10146
+def test_10146_channels(camry):
+    assert len(camry.channels) == 186
+    assert 1 in camry.missing_channels and 93 not in camry.missing_channels
+    with pytest.raises(KeyError, match="data file is missing"):
+        camry.channel(1)
+    rear = camry.find(location="REAR SEAT", axis="X")
+    assert [c.number for c in rear] == [93, 94, 99, 100]
+    assert camry.channel(code="10SECMLERERDACX0").number == 99, "redundant: RD"
+    assert camry.channel(96).n_samples == 1170, "096: no valid data after 67 ms"
+    assert camry.channel(96).time[-1] == pytest.approx(0.0669, abs=1e-12)
+    chest = camry.channel(13)
+    assert chest.code == "11CHST0000H3ACX0" and camry.channel(59).code == "13CHST0000HFACX0"
+    defl = camry.channel(19)
+    assert (defl.unit, defl.si_unit) == ("MM", "m")
+    assert defl.values.min() == pytest.approx(-23.221901 * MM, rel=1e-12)
+    fx = camry.find(code="B0LOMA????00FOX0")
+    assert len(fx) == 176 and all(c.unit == "NWT" and c.si_unit == "N" for c in fx)
+    assert camry.channel(107).code == "B0LOMA110100FOX0", "BARRIER K-01 Fx -> row 11 col 01"
+    assert all(c.sample_rate == pytest.approx(1e4) for c in camry.channels)
+    codes = [c.code for c in camry.channels]
+    assert len(set(codes)) == len(codes)
+
+
+# ---------------------------------------------------------------------------------
+# ISO-MME round trip
+
+
+def assert_same_channels(a: T.TestData, b: T.TestData) -> None:
+    assert len(a.channels) == len(b.channels)
+    for x, y in zip(a.channels, b.channels):
+        where = f"channel {x.number}"
+        assert np.array_equal(x.values, y.values), f"{where}: values"
+        assert (x.code, x.number, x.description, x.location, x.axis) == \
+            (y.code, y.number, y.description, y.location, y.axis), where
+        assert (x.t_start, x.dt, x.n_samples) == (y.t_start, y.dt, y.n_samples), f"{where}: sampling"
+        assert (x.unit, x.si_unit, x.filter_class, x.status) == \
+            (y.unit, y.si_unit, y.filter_class, y.status), f"{where}: units"
+        assert dict(x.attributes) == dict(y.attributes), f"{where}: attributes"
+
+
+@needs_10146
+def test_isomme_round_trip_of_10146(camry, tmp_path):
+    mme = T.write_isomme(tmp_path / "a", camry)
+    assert mme.name == "10146.mme" and (tmp_path / "a" / "Channel" / "10146.chn").is_file()
+    back = T.read_isomme(tmp_path / "a")
+    assert_same_channels(camry, back)
+    for name in ("test_number", "title", "test_type", "configuration", "date", "laboratory",
+                 "impact_speed", "barrier", "source_format", "missing_channels"):
+        assert getattr(back, name) == getattr(camry, name), name
+    assert dict(back.attributes) == dict(camry.attributes)
+    ob, oa = back.vehicle, camry.vehicle
+    assert (ob.number, ob.name, ob.make, ob.model, ob.year, ob.mass, ob.speed, ob.vin) == \
+        (oa.number, oa.name, oa.make, oa.model, oa.year, oa.mass, oa.speed, oa.vin)
+    assert dict(ob.attributes) == dict(oa.attributes)
+    # and writing what was read gives the same files, byte for byte
+    T.write_isomme(tmp_path / "b", back)
+    for f in sorted((tmp_path / "a").rglob("*")):
+        if f.is_file():
+            g = tmp_path / "b" / f.relative_to(tmp_path / "a")
+            assert f.read_bytes() == g.read_bytes(), f"{f.name} differs after a round trip"
+
+
+def small_test(cfc: int | None = None) -> T.TestData:
+    t = np.arange(200) * 1e-4 - 0.005
+    ch = T.Channel(number=7, description="vehicle CG X", location="vehicle CG", axis="X",
+                   unit="m/s^2", si_unit="m/s^2", t_start=-0.005, dt=1e-4,
+                   values=-100.0 * np.sin(np.pi * np.clip(t, 0, None) / 0.02),
+                   filter_class=cfc, code="10VEHCCG0000ACX" + T.filter_letter(cfc))
+    return T.TestData(test_number="S 1", objects=(T.TestObject(1, "car", mass=1200.0),),
+                      channels=(ch,))
+
+
+def test_isomme_round_trip_small(tmp_path):
+    for cfc in (None, 60, 180):
+        test = small_test(cfc)
+        T.write_isomme(tmp_path / str(cfc), test)
+        back = T.read_isomme(tmp_path / str(cfc))
+        assert_same_channels(test, back)
+        assert back.test_number == "S 1" and back.vehicle_mass == 1200.0
+        assert back.channels[0].code[-1] == {None: "0", 60: "D", 180: "C"}[cfc]
+
+
+def test_isomme_reader_converts_units_and_takes_foreign_files(tmp_path):
+    """A file in the style other tools write (g, mm, kN; no dotted fields)."""
+    folder = tmp_path / "lab"
+    (folder / "Channel").mkdir(parents=True)
+    (folder / "T1.mme").write_text("Data format                 :ISO-MME\n"
+                                   "Version                     :1.6\n"
+                                   "Laboratory test ref. number :T1\n"
+                                   "Number of test objects      :1\n"
+                                   "Name of test object 1       :Car\n"
+                                   "Velocity test object 1      :56 km/h\n"
+                                   "Mass test object 1          :1500\n")
+    (folder / "Channel" / "T1.chn").write_text(
+        "Number of channels          :3\n"
+        "Name of channel 001         :11HEAD0000H3ACXA / Head X\n"
+        "Name of channel 002         :11CHST0000H3DSXC / Chest deflection\n"
+        "Name of channel 003         :B0FBAR0000SUFOXD / Barrier force\n")
+    for k, (unit, vals) in enumerate((("g", "1.0\n-2.5\n"), ("mm", "-10\n-20\n"),
+                                      ("kN", "100\n250.5\n")), start=1):
+        (folder / "Channel" / f"T1.{k:03d}").write_text(
+            f"Name of the channel         :ch {k}\n"
+            f"Time of first sample        :-0.01\n"
+            f"Sampling interval           :1.0E-4\n"
+            f"Number of samples           :2\n"
+            f"Unit                        :{unit}\n" + vals)
+    test = T.read_isomme(folder)
+    head, chest, force = test.channels
+    np.testing.assert_allclose(head.values, [G0, -2.5 * G0])
+    assert head.filter_class == 1000 and head.axis == "X" and head.si_unit == "m/s^2"
+    np.testing.assert_allclose(chest.values, [-0.01, -0.02])
+    np.testing.assert_allclose(force.values, [1e5, 2.505e5])
+    assert force.filter_class == 60 and chest.filter_class == 180
+    assert test.vehicle.speed == pytest.approx(56 * KPH) and test.vehicle_mass == 1500.0
+
+
+def test_result_to_isomme(tmp_path):
+    from mjcrash import scenes
+    from mjcrash.result import Result
+
+    sc = scenes.load("frontal_56kph")
+    n = 301
+    time = np.arange(n) / sc.output_rate
+    rng = np.random.default_rng(3)
+    veh = sc.vehicles[0]
+    channels = {}
+    for m in veh.masses:
+        for q in ("x", "v", "a"):
+            channels[f"car/{m.name}/{q}"] = rng.normal(size=n)
+    for e in veh.elements:
+        for q in ("force", "deflection", "absorbed", "elastic"):
+            channels[f"car/{e.name}/{q}"] = rng.normal(size=n)
+    for q in ("kinetic", "elastic", "absorbed", "external", "balance"):
+        channels[f"energy/{q}"] = rng.normal(size=n)
+    result = Result(scenario=sc, time=time, channels=channels, timestep=1e-5,
+                    energy_error=0.0, omega_max=1.0, meta={"mjcrash": "test"})
+    T.result_to_isomme(result, tmp_path / "raw")
+    back = T.read_isomme(tmp_path / "raw")
+    by_name = {c.description: c for c in back.channels}
+    assert by_name["car/cabin/a"].code == "10VEHCCG0000ACX0", "reference mass: VEHC CG"
+    assert by_name["car/engine/a"].code == "10ENGN000000ACX0"
+    assert by_name["car/occupant/a"].code == "11CHST000000ACX0", "occupant: position 1, chest"
+    assert by_name["car/crash_box/force"].code == "B0FBAR010000FOX0", "element on the barrier"
+    assert by_name["car/belt/force"].code.startswith("11SEBE")
+    assert by_name["energy/kinetic"].code == "00EKIN000000EN00"
+    assert "car/belt/absorbed" not in by_name
+    for name in ("car/cabin/a", "car/engine_stack/deflection", "energy/balance"):
+        np.testing.assert_array_equal(by_name[name].values, channels[name], err_msg=name)
+    total = by_name["barrier/force (sum)"]
+    assert total.code == "B0FBARSU0000FOX0"
+    np.testing.assert_allclose(total.values, channels["car/crash_box/force"]
+                               + channels["car/engine_stack/force"], rtol=1e-15)
+    assert all(c.code[-1] == "0" and c.filter_class is None for c in back.channels)
+    assert back.channels[0].dt == 1e-4 and back.channels[0].t_start == 0.0
+    assert back.impact_speed == pytest.approx(56 * KPH) and back.vehicle.mass == veh.total_mass
+    # filtered export: accelerations and forces carry the class letter
+    T.result_to_isomme(result, tmp_path / "cfc60", cfc=60)
+    f = {c.description: c for c in T.read_isomme(tmp_path / "cfc60").channels}
+    assert f["car/cabin/a"].code == "10VEHCCG0000ACXD" and f["car/cabin/a"].filter_class == 60
+    assert f["car/cabin/x"].code.endswith("DSX0") and f["car/cabin/x"].filter_class is None
+    assert not np.array_equal(f["car/cabin/a"].values, channels["car/cabin/a"])
+    with pytest.raises(TypeError, match="Result"):
+        T.result_to_isomme(object(), tmp_path / "x")
+
+
+def test_dataclass_validation():
+    with pytest.raises(ValueError, match="axis"):
+        T.Channel(1, "d", "l", "Q", "N", "N", 0.0, 1e-4, np.zeros(3))
+    with pytest.raises(ValueError, match="dt"):
+        T.Channel(1, "d", "l", "X", "N", "N", 0.0, 0.0, np.zeros(3))
+    with pytest.raises(ValueError, match=r"values\[1\]"):
+        T.Channel(1, "d", "l", "X", "N", "N", 0.0, 1e-4, np.array([0.0, np.nan]))
+    with pytest.raises(ValueError, match="16"):
+        T.Channel(1, "d", "l", "X", "N", "N", 0.0, 1e-4, np.zeros(3), code="10VEHC")
+    with pytest.raises(ValueError, match="test_number"):
+        T.TestData(test_number="")
+    with pytest.raises(ValueError, match="mass"):
+        T.TestObject(1, "car", mass=-5.0)
+    ch = T.Channel(1, "d", "l", "X", "N", "N", 0.0, 1e-4, np.zeros(3))
+    with pytest.raises(ValueError, match="appears twice"):
+        T.TestData(test_number="1", channels=(ch, ch))
+    with pytest.raises(ValueError, match="no ISO/TS 13499 code"):
+        T.write_isomme("/nonexistent-never-written", T.TestData(test_number="1", channels=(ch,)))
+
+
+# ---------------------------------------------------------------------------------
+# Malformed files
+
+
+def ev5_text(*, test: list[str] | None = None, instr: list[str] | None = None) -> str:
+    fields = T.EV5_FIELDS
+    tv = dict.fromkeys(fields["TEST"], "0")
+    tv.update(VERNO="V5", TITLE="TEST - 2020 ACME ROADSTER 2-DOOR", TSTTYP="NCA", TSTCFN="VTB",
+              CLSSPD="56.0", TSTCOM="")
+    vv = dict.fromkeys(fields["VEHICLE"], "0")
+    vv.update(VEHNO="1", YEAR="2020", VEHTWT="1500", VEHSPD="56.0", VIN="X1", VEHCOM="")
+    iv = dict.fromkeys(fields["INSTRUMENTATION"], "")
+    iv.update(VEHNO="1", CURNO="1", SENTYP="AC", SENLOC="NA", SENATT="FLLR", AXIS="XG",
+              XUNITS="SEC", YUNITS="G'S", NFP="-2", NLP="2", DELT="100", DASTAT="AM",
+              CHSTAT="P", INSCOM="LEFT REAR SEAT CROSSMEMBER X")
+    test = test if test is not None else list(tv.values())
+    instr = instr if instr is not None else list(iv.values())
+    return "\n".join([
+        "# Source: NHTSA Vehicle Database - Test Number: 99999", "----- EV5 -----",
+        "----- TEST -----", "|".join(test),
+        "----- VEHICLE -----", "|".join(vv.values()) + "|",
+        "----- INSTRUMENTATION -----", "|".join(instr), "----- END -----", ""])
+
+
+CURVE = "-0.000200\t0.0\n-0.000100\t0.5\n0.000000\t1.0\n0.000100\t2.0\n0.000200\t1.5\n"
+
+
+def write_nhtsa(folder: Path, ev5: str | None = None, curve: str = CURVE) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "v99999.EV5").write_text(ev5 if ev5 is not None else ev5_text())
+    (folder / "v99999.001").write_text(curve)
+    return folder
+
+
+def test_minimal_nhtsa_test_reads(tmp_path):
+    test = T.read_nhtsa(write_nhtsa(tmp_path / "ok"))
+    assert test.test_number == "99999" and test.make == "ACME" and test.model == "ROADSTER"
+    ch = test.channel(1)
+    np.testing.assert_allclose(ch.values, np.array([0.0, 0.5, 1.0, 2.0, 1.5]) * G0)
+    assert ch.t_start == pytest.approx(-2e-4, rel=1e-15) and ch.dt == 1e-4
+
+
+def test_nhtsa_errors_name_file_line_and_field(tmp_path):
+    fields = T.EV5_FIELDS
+    good = dict.fromkeys(fields["TEST"], "0")
+    bad = list(good.values())[:-1]  # 19 fields
+    with pytest.raises(ValueError, match=r"v99999\.EV5, line 4: TEST record has 19"):
+        T.read_nhtsa(write_nhtsa(tmp_path / "a", ev5_text(test=bad)))
+    speed = list(good.values())
+    speed[fields["TEST"].index("CLSSPD")] = "fast"
+    with pytest.raises(ValueError, match=r"v99999\.EV5, line 4, field CLSSPD: 'fast' is not"):
+        T.read_nhtsa(write_nhtsa(tmp_path / "b", ev5_text(test=speed)))
+    curve = CURVE.replace("0.5", "abc")
+    with pytest.raises(ValueError, match=r"v99999\.001, line 2, field value: 'abc'"):
+        T.read_nhtsa(write_nhtsa(tmp_path / "c", curve=curve))
+    curve = CURVE.replace("2.0\n", "2.0\t7\n")
+    with pytest.raises(ValueError, match=r"v99999\.001, line 4, field columns: expected 2"):
+        T.read_nhtsa(write_nhtsa(tmp_path / "d", curve=curve))
+    with pytest.raises(ValueError, match=r"v99999\.001, line 4, field NLP: 4 samples"):
+        T.read_nhtsa(write_nhtsa(tmp_path / "e", curve="\n".join(CURVE.splitlines()[:4])))
+    curve = CURVE.replace("0.000100\t2.0", "0.000150\t2.0")
+    with pytest.raises(ValueError, match=r"v99999\.001, line 4, field time: .* off the uniform"):
+        T.read_nhtsa(write_nhtsa(tmp_path / "f", curve=curve))
+    text = ev5_text().replace("|G'S|", "|FURLONG|")
+    with pytest.raises(ValueError, match=r"v99999\.EV5, line 8, field YUNITS: unknown unit"):
+        T.read_nhtsa(write_nhtsa(tmp_path / "g", text))
+    with pytest.raises(FileNotFoundError, match="no such NHTSA test folder"):
+        T.read_nhtsa(tmp_path / "nowhere")
+
+
+def test_isomme_errors_name_file_line_and_field(tmp_path):
+    def broken(name: str, edit) -> Path:
+        folder = tmp_path / name
+        T.write_isomme(folder, small_test())
+        f = folder / "Channel" / "S_1.001"
+        f.write_text(edit(f.read_text()))
+        return folder
+
+    folder = broken("a", lambda s: s.replace("Sampling interval           :0.0001",
+                                             "Sampling interval           :fast"))
+    with pytest.raises(ValueError, match=r"S_1\.001, line 8, field Sampling interval: 'fast'"):
+        T.read_isomme(folder)
+    folder = broken("b", lambda s: "\n".join(l for l in s.splitlines()
+                                             if not l.startswith("Unit ")) + "\n")
+    with pytest.raises(ValueError, match=r"S_1\.001, line \d+, field Unit: missing"):
+        T.read_isomme(folder)
+    folder = broken("c", lambda s: s.rsplit("\n", 3)[0] + "\n")
+    with pytest.raises(ValueError, match=r"S_1\.001, line \d+, field Number of samples: header "
+                                         r"says 200 samples, the file has 198"):
+        T.read_isomme(folder)
+    def bad_value(s: str) -> str:
+        lines = s.splitlines()
+        lines[40] = "1.5x"
+        return "\n".join(lines) + "\n"
+
+    folder = broken("d", bad_value)
+    with pytest.raises(ValueError, match=r"S_1\.001, line 41, field value: '1.5x'"):
+        T.read_isomme(folder)
+    folder = broken("e", lambda s: s.replace("Unit                        :m/(s*s)",
+                                             "Unit                        :parsec"))
+    with pytest.raises(ValueError, match=r"field Unit: unknown unit 'parsec'"):
+        T.read_isomme(folder)
+    folder = broken("f", lambda s: s.replace("Channel code                :10VEHCCG0000ACX0",
+                                             "Channel code                :10VEHC"))
+    with pytest.raises(ValueError, match=r"S_1\.001, line 2, field Channel code"):
+        T.read_isomme(folder)
