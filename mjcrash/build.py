@@ -203,7 +203,16 @@ def _is_plugin(e: AnyElement) -> bool:
 
 
 def build(scenario: Scenario) -> BuiltModel:
-    """Compile a scenario into a MuJoCo model; see the module docstring."""
+    """Compile a scenario into a MuJoCo model; see the module docstring.
+
+    3D scenarios (:mod:`mjcrash.planar`) are built by :func:`mjcrash.build3d.build3d`.
+    """
+    from .planar import SCENARIO_TYPES_3D
+
+    if isinstance(scenario, tuple(SCENARIO_TYPES_3D.values())):
+        from .build3d import build3d
+
+        return build3d(scenario)  # type: ignore[return-value]
     ensure_plugin_loaded()
     spec = _template("world.xml")
     spec.modelname = scenario.title or scenario.kind

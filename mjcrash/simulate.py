@@ -123,9 +123,23 @@ def _trapezoid_cumulative(power: np.ndarray, h: float) -> np.ndarray:
 
 
 def run(built: BuiltModel, *, energy_tolerance: float = ENERGY_TOLERANCE) -> Result:
-    """Run a built scenario and reduce it to a Result (raises SimulationError)."""
+    """Run a built scenario and reduce it to a Result (raises SimulationError).
+
+    3D models (:class:`mjcrash.build3d.BuiltModel3D`) run in :func:`mjcrash.simulate3d.run3d`.
+    """
+    from .build3d import BuiltModel3D
+
+    if isinstance(built, BuiltModel3D):
+        from .simulate3d import run3d
+
+        return run3d(built, energy_tolerance=energy_tolerance)
+    return reduce(built, record(built), energy_tolerance=energy_tolerance)
+
+
+def reduce(built: BuiltModel, steps: Steps, *,
+           energy_tolerance: float = ENERGY_TOLERANCE) -> Result:
+    """Turn the recorded steps of a 1-D run into a Result (raises SimulationError)."""
     sc = built.scenario
-    steps = record(built)
     h = built.timestep
     nstep = nsteps(built)
     stride = built.output_stride

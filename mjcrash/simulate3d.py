@@ -1,0 +1,354 @@
+"""Run a built 3D scenario in MuJoCo and reduce the recorded steps to a Result.
+
+As in 1-D (:mod:`mjcrash.simulate`): one ``mujoco.batch`` rollout recording every
+step; positions at the sample times, velocities centred on them, accelerations and
+forces as MuJoCo evaluated them at the start of the step.
+
+Channels (SI, rad; vehicle frame: x forward, y left) added to the 1-D ones:
+
+* ``<veh>/body/x``, ``/y``: displacement of the vehicle's centre of mass (the body
+  frame origin) in its initial frame (m); ``/px``, ``/py``: its world position (m);
+  ``/heading`` (world, rad), ``/yaw`` (change since t = 0, rad), ``/yaw_rate``
+  (rad/s), ``/yaw_acc`` (rad/s^2); ``/v_x``, ``/v_y`` (m/s) and ``/a_x``, ``/a_y``
+  (m/s^2) in the vehicle frame; ``/delta_v_x``, ``/delta_v_y``: minus the integral of
+  a_x, a_y (m/s, what an accelerometer at the centre of mass integrates to: positive
+  while the vehicle slows down).
+* The 1-D channels of every mass: ``<veh>/<mass>/x`` (the body: ``body/x``; a rider:
+  ``body/x`` plus its slide), ``/v`` and ``/a`` (forward components of the point's
+  velocity and acceleration in the vehicle frame).
+* ``<veh>/path<i>/crush`` (m, the path's rearward displacement relative to the body),
+  ``/x``, ``/v``, ``/a`` as for masses; the path copies of the front elements
+  ``<veh>/path<i>/<element>/deflection|force|absorbed|elastic`` and their sums
+  ``<veh>/<element>/force|absorbed|elastic`` (deflection: share-weighted mean), so
+  the 1-D metrics apply; bumper beams ``<veh>/beam<i>/...`` (between paths i, i+1).
+* ``<veh>/contact/f_x``, ``/f_y`` (N, vehicle frame), ``/m_z`` (N m about the centre
+  of mass) and ``/force`` (N, magnitude): the contact on the vehicle; likewise
+  ``<veh>/tyres/f_x|f_y|m_z``.
+* Deformable barrier: ``barrier/face<j>/deflection|force|absorbed|elastic`` (its
+  crush) and the sums ``barrier/face/force|absorbed|elastic``.
+* ``momentum/p_x``, ``/p_y`` (kg m/s) and ``momentum/l_z`` (kg m^2/s, about the
+  world origin) of everything that moves.
+
+Energy ledger: ``energy/kinetic`` (centred velocities, every body), ``/elastic`` and
+``/absorbed`` (elements, beams, barrier face), ``/contact`` (energy taken by the
+contact constraints and the paths' stops: minus the trapezoid quadrature of
+qfrc_constraint . v), ``/tyres`` (energy taken by tyre friction, likewise),
+``/external`` = -(contact + tyres) (the work of the forces from outside the
+structures) and ``/balance`` = initial kinetic + external - (kinetic + elastic +
+absorbed). A balance beyond ``energy_tolerance`` of the initial kinetic energy fails
+the run with the terms at the worst instant.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import mujoco.batch
+import numpy as np
+
+from .build3d import BuiltModel3D, ElementSlot3D, VehicleSlot
+from .result import Result
+from .simulate import (
+    ENERGY_TOLERANCE, TIME, SimulationError, _trapezoid_cumulative, element_elastic,
+    element_force, nsteps,
+)
+
+__all__ = ["Steps3D", "record3d", "run3d", "vehicle_kinematics"]
+
+
+@dataclass(frozen=True)
+class Steps3D:
+    """Raw per-step records of one run of N steps (see :class:`mjcrash.simulate.Steps`);
+    adds qfrc_constraint [N+1, nv] (start of step k) and plastic [N+1, nplastic] (the
+    tendons' plastic ranges step k starts with)."""
+
+    qpos: np.ndarray
+    qvel: np.ndarray
+    qacc: np.ndarray
+    ten_length: np.ndarray
+    actuator_force: np.ndarray
+    plugin_state: np.ndarray
+    qfrc_constraint: np.ndarray
+    plastic: np.ndarray
+    time: np.ndarray
+    warnings: np.ndarray
+
+
+def record3d(built: BuiltModel3D) -> Steps3D:
+    """Run the model from its impact keyframe and record every step."""
+    n = nsteps(built)  # type: ignore[arg-type]
+    m = built.model
+    rec: list = ["qpos", "qvel", "qacc", "ten_length", "actuator_force", "qfrc_constraint", TIME,
+                 int(mujoco.mjtState.mjSTATE_PLUGIN)]
+    if m.nplastic:
+        rec.append("plastic")
+    batch = mujoco.batch.Batch(m, nsim=1, nthread=1)
+    batch.reset(keyframe=[0])
+    out = batch.rollout(n + 1, record=tuple(rec))
+    warn = np.array(batch.warning[0, :, 1])
+    d0 = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d0, 0)
+    plastic0 = np.array(d0.plastic)
+    plastic = (np.vstack([plastic0[None, :], out["plastic"][0, :n]]) if m.nplastic
+               else np.zeros((n + 1, 0)))
+    return Steps3D(
+        qpos=np.vstack([m.key_qpos[0][None, :], out["qpos"][0, :n]]),
+        qvel=np.vstack([m.key_qvel[0][None, :], out["qvel"][0]]),
+        qacc=out["qacc"][0],
+        ten_length=out["ten_length"][0],
+        actuator_force=out["actuator_force"][0],
+        plugin_state=np.vstack([np.zeros(m.npluginstate)[None, :],
+                                out[int(mujoco.mjtState.mjSTATE_PLUGIN)][0, :n]]),
+        qfrc_constraint=out["qfrc_constraint"][0],
+        plastic=plastic,
+        time=np.concatenate([[m.key_time[0]], out[TIME][0, :n, 0]]),
+        warnings=warn,
+    )
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """World-frame kinematics of one vehicle's bodies over the recorded states.
+
+    pos, vel: [n, parts, 2] centres of mass (m, m/s); omega [n] (rad/s);
+    mass, izz: [parts] (kg, kg m^2); heading [n] (rad)."""
+
+    pos: np.ndarray
+    vel: np.ndarray
+    omega: np.ndarray
+    heading: np.ndarray
+    mass: np.ndarray
+    izz: np.ndarray
+
+    @property
+    def kinetic(self) -> np.ndarray:
+        return 0.5 * np.einsum("p,npk->n", self.mass, self.vel ** 2) + \
+            0.5 * self.izz.sum() * self.omega ** 2
+
+    @property
+    def momentum(self) -> np.ndarray:
+        """[n, 2] linear momentum (kg m/s)."""
+        return np.einsum("p,npk->nk", self.mass, self.vel)
+
+    @property
+    def angular_momentum(self) -> np.ndarray:
+        """[n] about the world origin (kg m^2/s)."""
+        cross = self.pos[..., 0] * self.vel[..., 1] - self.pos[..., 1] * self.vel[..., 0]
+        return cross @ self.mass + self.izz.sum() * self.omega
+
+
+def vehicle_kinematics(vs: VehicleSlot, qpos: np.ndarray, qvel: np.ndarray) -> Kinematics:
+    """Kinematics of a vehicle's bodies (root, riders, paths) from joint positions and
+    velocities [n, nv] (planar rigid-body kinematics, the model's tree)."""
+    anchors = [(0.0, 0.0)] + [(r.station, 0.0) for r in vs.riders] + \
+        [(p.front, p.y) for p in vs.paths]
+    coms = [vs.body_com] + [(0.0, 0.0)] * len(vs.riders) + \
+        [(-0.5 * p.depth, 0.0) for p in vs.paths]
+    dofs = [-1] + [r.dof for r in vs.riders] + [p.dof for p in vs.paths]
+    mass = np.array([vs.body_mass] + [r.mass for r in vs.riders] + [p.mass for p in vs.paths])
+    izz = np.array([vs.body_izz] + [r.izz for r in vs.riders] + [p.izz for p in vs.paths])
+    n = len(qpos)
+    s = np.zeros((n, len(dofs)))
+    sd = np.zeros((n, len(dofs)))
+    for j, d in enumerate(dofs):
+        if d >= 0:
+            s[:, j] = qpos[:, d]
+            sd[:, j] = qvel[:, d]
+    r = np.array(anchors)[None, :, :] + np.array(coms)[None, :, :] + \
+        np.stack([s, np.zeros_like(s)], axis=-1)
+    psi = vs.heading0 + qpos[:, vs.dof_yaw]
+    c, sn = np.cos(psi)[:, None], np.sin(psi)[:, None]
+    rx = c * r[..., 0] - sn * r[..., 1]
+    ry = sn * r[..., 0] + c * r[..., 1]
+    origin = np.stack([vs.x0 + qpos[:, vs.dof_x], vs.y0 + qpos[:, vs.dof_y]], axis=-1)
+    w = qvel[:, vs.dof_yaw][:, None]
+    pos = origin[:, None, :] + np.stack([rx, ry], axis=-1)
+    vx = qvel[:, vs.dof_x][:, None] - w * ry + sd * c
+    vy = qvel[:, vs.dof_y][:, None] + w * rx + sd * sn
+    return Kinematics(pos=pos, vel=np.stack([vx, vy], axis=-1), omega=qvel[:, vs.dof_yaw],
+                      heading=psi, mass=mass, izz=izz)
+
+
+def _to_vehicle(psi: np.ndarray, fx: np.ndarray, fy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    c, s = np.cos(psi), np.sin(psi)
+    return c * fx + s * fy, -s * fx + c * fy
+
+
+def _beam_force(slot: ElementSlot3D, steps: Steps3D) -> tuple[np.ndarray, np.ndarray]:
+    """(force N, excess m) of a bumper-beam tendon: spring outside its plastic range."""
+    x = steps.ten_length[:, slot.tendon]
+    if slot.plastic_adr >= 0:
+        lo = steps.plastic[:, slot.plastic_adr]
+        hi = steps.plastic[:, slot.plastic_adr + 1]
+    else:
+        lo = hi = np.zeros_like(x)
+    excess = np.where(x > hi, x - hi, 0.0) + np.where(x < lo, x - lo, 0.0)
+    v = steps.qvel[: len(x)] @ slot.coef
+    return slot.stiffness * excess + slot.damping * v, excess
+
+
+def run3d(built: BuiltModel3D, *, energy_tolerance: float = ENERGY_TOLERANCE) -> Result:
+    """Run a built 3D scenario and reduce it to a Result (raises SimulationError)."""
+    sc = built.scenario
+    steps = record3d(built)
+    h = built.timestep
+    nstep = nsteps(built)  # type: ignore[arg-type]
+    stride = built.output_stride
+    if not (np.isfinite(steps.qpos).all() and np.isfinite(steps.qvel).all()) or (
+            steps.warnings.size and steps.warnings.any()):
+        finite = np.isfinite(steps.qvel).all(axis=1)
+        bad = int(np.argmax(~finite)) if not finite.all() else nstep
+        raise SimulationError(
+            f"{sc.kind}: the simulation went unstable (non-finite state or MuJoCo warning "
+            f"{steps.warnings.tolist()} near t = {bad * h:.6g} s with timestep {h:.3g} s); "
+            f"reduce the timestep or check the stiffness and mass values (omega_max = "
+            f"{built.omega_max:.4g} rad/s)")
+    qpos, qacc = steps.qpos, steps.qacc
+    vbar = 0.5 * (steps.qvel[:-1] + steps.qvel[1:])
+    sample = np.arange(0, nstep + 1, stride)
+    time = sample * h
+    ch: dict[str, np.ndarray] = {}
+
+    kinetic = np.zeros(nstep + 1)
+    momentum = np.zeros((nstep + 1, 2))
+    angular = np.zeros(nstep + 1)
+    tyre_work = np.zeros(nstep + 1)
+    for vs in built.vehicles:
+        kin = vehicle_kinematics(vs, qpos, vbar)
+        kinetic += kin.kinetic
+        momentum += kin.momentum
+        angular += kin.angular_momentum
+        tyre_work += _vehicle_channels(ch, vs, steps, kin, vbar, h, sample)
+    for f in built.faces:
+        m, v = f.mass, vbar[:, f.dof]
+        kinetic += 0.5 * m * v ** 2
+        momentum[:, 0] += m * v
+        angular += -m * f.y * v
+
+    # elements
+    elastic_total = np.zeros(nstep + 1)
+    absorbed_total = np.zeros(nstep + 1)
+    sums: dict[str, dict[str, np.ndarray]] = {}
+    for slot in built.elements:
+        x = steps.ten_length[:, slot.tendon]
+        if slot.beam:
+            f, excess = _beam_force(slot, steps)
+            elastic = 0.5 * slot.stiffness * excess ** 2
+        else:
+            f = element_force(slot, steps)  # type: ignore[arg-type]
+            state = (steps.plugin_state[:, slot.state_adr] if slot.state_adr >= 0
+                     else np.zeros(nstep + 1))
+            elastic = element_elastic(slot, x, state)
+        work = _trapezoid_cumulative(f * (vbar @ slot.coef), h)
+        absorbed = work - elastic if slot.dissipative else np.zeros_like(work)
+        elastic_total += elastic
+        absorbed_total += absorbed
+        base = slot.channel
+        ch[f"{base}/deflection"] = x[sample]
+        ch[f"{base}/force"] = f[sample]
+        ch[f"{base}/absorbed"] = absorbed[sample]
+        ch[f"{base}/elastic"] = elastic[sample]
+        if slot.source:
+            key = f"{slot.vehicle}/{slot.source}"
+            agg = sums.setdefault(key, {k: np.zeros(len(sample)) for k in
+                                        ("deflection", "force", "absorbed", "elastic")})
+            agg["deflection"] += slot.share * x[sample]
+            agg["force"] += f[sample]
+            agg["absorbed"] += absorbed[sample]
+            agg["elastic"] += elastic[sample]
+    for key, agg in sums.items():
+        for k, values in agg.items():
+            ch[f"{key}/{k}"] = values
+
+    contact_work = _trapezoid_cumulative(np.einsum("nk,nk->n", steps.qfrc_constraint, vbar), h)
+    external = contact_work + tyre_work
+    balance = kinetic[0] + external - (kinetic + elastic_total + absorbed_total)
+    ch["momentum/p_x"] = momentum[sample, 0]
+    ch["momentum/p_y"] = momentum[sample, 1]
+    ch["momentum/l_z"] = angular[sample]
+    ch["energy/kinetic"] = kinetic[sample]
+    ch["energy/elastic"] = elastic_total[sample]
+    ch["energy/absorbed"] = absorbed_total[sample]
+    ch["energy/contact"] = -contact_work[sample]
+    ch["energy/tyres"] = -tyre_work[sample]
+    ch["energy/external"] = external[sample]
+    ch["energy/balance"] = balance[sample]
+    reference = float(kinetic[0])
+    error = float(np.max(np.abs(balance)) / reference) if reference > 0 else 0.0
+    if error > energy_tolerance:
+        k = int(np.argmax(np.abs(balance)))
+        raise SimulationError(
+            f"{sc.kind}: energy balance error {100 * error:.3g} % of the initial kinetic "
+            f"energy {reference:.6g} J (at t = {k * h:.6g} s: kinetic {kinetic[k]:.6g}, "
+            f"elastic {elastic_total[k]:.6g}, absorbed {absorbed_total[k]:.6g}, contact "
+            f"{-contact_work[k]:.6g}, tyres {-tyre_work[k]:.6g} J) exceeds "
+            f"{100 * energy_tolerance:g} %; reduce the timestep (now {h:.3g} s, "
+            f"h*omega_max = {h * built.omega_max:.3g})")
+    return Result(scenario=sc, time=time, channels=ch, timestep=h, energy_error=error,
+                  omega_max=built.omega_max)
+
+
+def _vehicle_channels(ch: dict[str, np.ndarray], vs: VehicleSlot, steps: Steps3D,
+                      kin: Kinematics, vbar: np.ndarray, h: float, sample: np.ndarray) -> np.ndarray:
+    """Write one vehicle's motion, contact and tyre channels; return the tyres' work [N+1]."""
+    n = vs.name
+    qpos, qacc = steps.qpos, steps.qacc
+    psi = kin.heading
+    yaw = qpos[:, vs.dof_yaw]
+    omega = vbar[:, vs.dof_yaw]
+    alpha = qacc[:, vs.dof_yaw]
+    dx, dy = qpos[:, vs.dof_x], qpos[:, vs.dof_y]
+    c0, s0 = np.cos(vs.heading0), np.sin(vs.heading0)
+    x_init, y_init = c0 * dx + s0 * dy, -s0 * dx + c0 * dy
+    v_x, v_y = _to_vehicle(psi, vbar[:, vs.dof_x], vbar[:, vs.dof_y])
+    a_x, a_y = _to_vehicle(psi, qacc[:, vs.dof_x], qacc[:, vs.dof_y])
+    dv_x = -np.concatenate([[0.0], np.cumsum(h * a_x[:-1])])
+    dv_y = -np.concatenate([[0.0], np.cumsum(h * a_y[:-1])])
+    body = {
+        "x": x_init, "y": y_init, "px": vs.x0 + dx, "py": vs.y0 + dy, "heading": psi,
+        "yaw": yaw, "yaw_rate": omega, "yaw_acc": alpha, "v_x": v_x, "v_y": v_y,
+        "a_x": a_x, "a_y": a_y, "delta_v_x": dv_x, "delta_v_y": dv_y,
+    }
+    for k, values in body.items():
+        ch[f"{n}/body/{k}"] = values[sample]
+    # 1-D channels of the masses and paths (forward components in the vehicle frame)
+    bname = vs.vehicle.body_mass
+    ch[f"{n}/{bname}/x"] = x_init[sample]
+    ch[f"{n}/{bname}/v"] = v_x[sample]
+    ch[f"{n}/{bname}/a"] = a_x[sample]
+
+    def point(prefix: str, px: float, py: float, dof: int) -> None:
+        s, sd, sdd = qpos[:, dof], vbar[:, dof], qacc[:, dof]
+        ch[f"{prefix}/x"] = (x_init + s)[sample]
+        ch[f"{prefix}/v"] = (v_x - omega * py + sd)[sample]
+        ch[f"{prefix}/a"] = (a_x - alpha * py - omega ** 2 * (px + s) + sdd)[sample]
+
+    for r in vs.riders:
+        point(f"{n}/{r.name}", r.station, 0.0, r.dof)
+    for p in vs.paths:
+        point(f"{n}/path{p.index}", p.front, p.y, p.dof)
+        ch[f"{n}/path{p.index}/crush"] = -qpos[sample, p.dof]
+    # contact on the vehicle: the constraint forces on its planar dofs
+    fc = steps.qfrc_constraint
+    cfx, cfy = _to_vehicle(psi, fc[:, vs.dof_x], fc[:, vs.dof_y])
+    ch[f"{n}/contact/f_x"] = cfx[sample]
+    ch[f"{n}/contact/f_y"] = cfy[sample]
+    ch[f"{n}/contact/m_z"] = fc[sample, vs.dof_yaw]
+    ch[f"{n}/contact/force"] = np.hypot(cfx, cfy)[sample]
+    # tyres: forces along the vehicle axes at their sites, power at centred velocities
+    tfx = np.zeros(len(psi))
+    tfy = np.zeros(len(psi))
+    tmz = np.zeros(len(psi))
+    power = np.zeros(len(psi))
+    for t in vs.tyres:
+        f_long = steps.actuator_force[:, t.act_long] if t.act_long >= 0 else 0.0
+        f_lat = steps.actuator_force[:, t.act_lat] if t.act_lat >= 0 else 0.0
+        tfx = tfx + f_long
+        tfy = tfy + f_lat
+        tmz = tmz + t.x * f_lat - t.y * f_long
+        power = power + f_long * (v_x - omega * t.y) + f_lat * (v_y + omega * t.x)
+    ch[f"{n}/tyres/f_x"] = tfx[sample]
+    ch[f"{n}/tyres/f_y"] = tfy[sample]
+    ch[f"{n}/tyres/m_z"] = tmz[sample]
+    return _trapezoid_cumulative(power, h)
