@@ -18,6 +18,7 @@ integration step. The recorded steps are reduced to the output rate:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -74,25 +75,43 @@ def nsteps(built: BuiltModel) -> int:
 
 def record(built: BuiltModel) -> Steps:
     """Run the model from its impact keyframe and record every step."""
-    n = nsteps(built)
-    m = built.model
-    batch = mujoco.batch.Batch(m, nsim=1, nthread=1)
-    batch.reset(keyframe=[0])
-    # the state the rollout starts from: the impact keyframe, law states at zero
-    qpos0, qvel0 = m.key_qpos[0], m.key_qvel[0]
-    state0 = np.zeros(m.npluginstate)
+    return record_many([built], nthread=1)[0]
+
+
+def record_many(builts: Sequence[BuiltModel], *, nthread: int = 0) -> list[Steps]:
+    """Run several built models of one structure and step count in mujoco.batch C
+    threads (each simulation on its own model), recording every step of each.
+
+    nthread: threads including the caller's; 0: one per CPU. The records are bit for bit
+    those of one model run alone.
+    """
+    first = builts[0]
+    n = nsteps(first)
+    for b in builts[1:]:
+        if nsteps(b) != n or b.model.nq != first.model.nq or b.model.nu != first.model.nu \
+                or b.model.npluginstate != first.model.npluginstate:
+            raise ValueError("record_many: the models differ in structure or step count")
+    nsim = len(builts)
+    batch = mujoco.batch.Batch(first.model, nsim=nsim, nthread=min(nthread or nsim, nsim))
+    if nsim > 1 or builts[0].model is not first.model:
+        batch.set_models([b.model for b in builts])
+    batch.reset(keyframe=[0] * nsim)
     out = batch.rollout(n + 1, record=RECORD)
-    warn = np.array(batch.warning[0, :, 1])  # (lastinfo, number) per warning kind
-    return Steps(
-        qpos=np.vstack([qpos0[None, :], out["qpos"][0, :n]]),
-        qvel=np.vstack([qvel0[None, :], out["qvel"][0]]),
-        qacc=out["qacc"][0],
-        ten_length=out["ten_length"][0],
-        actuator_force=out["actuator_force"][0],
-        plugin_state=np.vstack([state0[None, :], out[RECORD[-1]][0, :n]]),
-        time=np.concatenate([[m.key_time[0]], out[TIME][0, :n, 0]]),
-        warnings=warn,
-    )
+    result = []
+    for i, b in enumerate(builts):
+        m = b.model
+        # the state the rollout starts from: the impact keyframe, law states at zero
+        result.append(Steps(
+            qpos=np.vstack([m.key_qpos[0][None, :], out["qpos"][i, :n]]),
+            qvel=np.vstack([m.key_qvel[0][None, :], out["qvel"][i]]),
+            qacc=out["qacc"][i],
+            ten_length=out["ten_length"][i],
+            actuator_force=out["actuator_force"][i],
+            plugin_state=np.vstack([np.zeros((1, m.npluginstate)), out[RECORD[-1]][i, :n]]),
+            time=np.concatenate([[m.key_time[0]], out[TIME][i, :n, 0]]),
+            warnings=np.array(batch.warning[i, :, 1]),  # (lastinfo, number) per kind
+        ))
+    return result
 
 
 def element_force(slot: ElementSlot, steps: Steps) -> np.ndarray:
@@ -225,5 +244,5 @@ def reduce(built: BuiltModel, steps: Steps, *,
         energy_error=error, omega_max=built.omega_max)
 
 
-__all__ = ["simulate", "run", "record", "SimulationError", "Steps", "nsteps",
+__all__ = ["simulate", "run", "record", "record_many", "reduce", "SimulationError", "Steps", "nsteps",
            "element_force", "element_elastic"]

@@ -1,0 +1,160 @@
+"""Sweeps: equal to one-by-one runs, resumable, robust to failing cases, same on Dask."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from mjcrash import scenefile, scenes, sweep
+from mjcrash.metrics import metrics
+from mjcrash.simulate import simulate
+from mjcrash.units import KPH
+
+
+@pytest.fixture(scope="module")
+def base():
+    return scenes.load("frontal_56kph")
+
+
+def _rows(folder) -> dict[str, dict]:
+    t = sweep.read_table(folder).to_pylist()
+    return {r["case"]: r for r in t}
+
+
+def test_parse_vary_grammar(base) -> None:
+    p = sweep.parse_vary("speed=40:64:4", base)
+    assert p.values == pytest.approx(tuple(v * KPH for v in range(40, 65, 4)))
+    assert sweep.parse_vary("speed=10,20 m/s", base).values == (10.0, 20.0)
+    r = sweep.parse_vary("speed=40..64", base)
+    assert (r.low, r.high) == pytest.approx((40 * KPH, 64 * KPH))
+    assert sweep.parse_vary("cabin.mass=1000,1200", base).values == (1000.0, 1200.0)
+    assert sweep.parse_vary("engine_stack.gap=200,300", base).values == pytest.approx((0.2, 0.3))
+    with pytest.raises(ValueError, match=r"no mass or element 'cabn' \(did you mean 'cabin'\?\)"):
+        sweep.parse_vary("cabn.mass=1", base)
+    with pytest.raises(ValueError, match=r"no scenario field of that name \(did you mean 'speed'\?\)"):
+        sweep.parse_vary("sped=1", base)
+    with pytest.raises(ValueError, match="expected NAME=VALUES"):
+        sweep.parse_vary("speed", base)
+    with pytest.raises(ValueError, match=r"not a swept quantity"):
+        sweep.parse_vary("belt.front=1", base)
+
+
+def test_design_grid_and_samples() -> None:
+    a = sweep.Parameter("speed", values=(1.0, 2.0, 3.0))
+    b = sweep.Parameter("cabin.mass", values=(10.0, 20.0))
+    grid = sweep.design([a, b])
+    assert len(grid) == 6 and grid[0] == {"speed": 1.0, "cabin.mass": 10.0}
+    lhs = sweep.design([sweep.Parameter("speed", low=10.0, high=20.0)], samples=50,
+                       sampling="lhs", seed=3)
+    v = np.sort([c["speed"] for c in lhs])
+    # one sample in each of the 50 strata
+    assert np.array_equal(np.floor((v - 10.0) / 0.2).astype(int), np.arange(50))
+    with pytest.raises(ValueError, match="needs sampling 'random' or 'lhs'"):
+        sweep.design([sweep.Parameter("speed", low=1.0, high=2.0)])
+
+
+def test_sweep_equals_cases_run_one_by_one(base, tmp_path) -> None:
+    params = [sweep.Parameter("speed", values=(45 * KPH, 56 * KPH)),
+              sweep.Parameter("front_rails.scale", values=(0.9, 1.1)),
+              sweep.Parameter("cabin.mass", values=(1100.0, 1200.0))]
+    cases = sweep.design(params)
+    summary = sweep.run_sweep(base, cases, tmp_path / "t", nthread=2)
+    assert summary.run == 8 and summary.failed == 0
+    rows = _rows(tmp_path / "t")
+    scene = scenefile.to_dict(base)
+    for case in cases:
+        row = rows[sweep.case_key(case)]
+        alone = sweep.flatten_metrics(metrics(simulate(scenefile.from_dict(sweep.apply(scene, case)))))
+        for k, v in alone.items():
+            assert row[k] == v or (np.isnan(v) and np.isnan(row[k])), \
+                f"case {case}: {k} = {row[k]!r} in the sweep, {v!r} alone"
+
+
+def test_scale_multiplies_the_loading_forces(base) -> None:
+    d = sweep.apply(scenefile.to_dict(base), {"front_rails.scale": 2.0})
+    rails = next(e for e in d["vehicle"][0]["element"] if e["name"] == "front_rails")
+    orig = next(e for e in base.vehicle.elements if e.name == "front_rails")
+    assert [f for _, f in rails["loading"]] == [2.0 * f for _, f in orig.loading]
+    assert rails["unloading_stiffness"] == 2.0 * orig.unloading_stiffness
+
+
+def test_failing_case_is_recorded_and_the_sweep_goes_on(base, tmp_path) -> None:
+    cases = [{"belt.load_limit": v} for v in (25e3, -5.0, 35e3)]
+    summary = sweep.run_sweep(base, cases, tmp_path / "f")
+    assert (summary.run, summary.failed) == (3, 1)
+    rows = _rows(tmp_path / "f")
+    bad = rows[sweep.case_key(cases[1])]
+    assert bad["status"] == "error" and "load_limit = -5.0: must be > 0" in bad["error"]
+    assert rows[sweep.case_key(cases[2])]["status"] == "ok"
+
+
+def test_resume_skips_finished_cases(base, tmp_path) -> None:
+    cases = sweep.design([sweep.Parameter("speed", values=tuple(np.linspace(12, 17, 6)))])
+    sweep.run_sweep(base, cases[:4], tmp_path / "r", chunk=2)
+    with pytest.raises(FileExistsError, match="--resume"):
+        sweep.run_sweep(base, cases, tmp_path / "r")
+    summary = sweep.run_sweep(base, cases, tmp_path / "r", resume=True)
+    assert (summary.skipped, summary.run) == (4, 2)
+    rows = sweep.read_table(tmp_path / "r").to_pylist()
+    assert sorted(r["case"] for r in rows) == sorted(sweep.case_key(c) for c in cases)
+
+
+def test_interrupted_sweep_leaves_a_valid_table(base, tmp_path) -> None:
+    cases = sweep.design([sweep.Parameter("speed", values=tuple(np.linspace(12, 17, 6)))])
+
+    def stop(done: int, total: int) -> None:
+        if done >= 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        sweep.run_sweep(base, cases, tmp_path / "i", chunk=2, progress=stop)
+    table = sweep.read_table(tmp_path / "i")
+    assert table.num_rows == 2 and set(table.column("status").to_pylist()) == {"ok"}
+    assert not list((tmp_path / "i").glob(".part-*")), "no half-written part files"
+    meta = json.loads((tmp_path / "i" / sweep.META).read_text())
+    assert meta["scene"]["scenario"]["type"] == "rigid_barrier"
+
+
+def test_dask_gives_the_same_table_as_the_local_path(base, tmp_path) -> None:
+    distributed = pytest.importorskip("dask.distributed")
+    cases = sweep.design([sweep.Parameter("speed", values=(12.0, 14.0, 16.0)),
+                          sweep.Parameter("rear_rails.scale", values=(0.9, 1.1))])
+    sweep.run_sweep(base, cases, tmp_path / "local")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        sweep.run_sweep(base, cases, tmp_path / "dask", executor="dask", client=client)
+    local, remote = _rows(tmp_path / "local"), _rows(tmp_path / "dask")
+    assert local.keys() == remote.keys()
+    for key, row in local.items():
+        for col, v in row.items():
+            if col == "wall_time":
+                continue
+            w = remote[key][col]
+            assert v == w or (isinstance(v, float) and np.isnan(v) and np.isnan(w)), \
+                f"case {key}: {col} local {v!r} dask {w!r}"
+
+
+def test_processes_path_matches(base, tmp_path) -> None:
+    cases = [{"speed": 13.0}, {"speed": 15.0}]
+    sweep.run_sweep(base, cases, tmp_path / "a")
+    sweep.run_sweep(base, cases, tmp_path / "b", executor="processes", nthread=2)
+    a, b = _rows(tmp_path / "a"), _rows(tmp_path / "b")
+    for key in a:
+        assert a[key]["car.peak_deceleration"] == b[key]["car.peak_deceleration"]
+
+
+def test_plots(base, tmp_path) -> None:
+    cases = sweep.design([sweep.Parameter("speed", values=(12.0, 15.0)),
+                          sweep.Parameter("cabin.mass", values=(1000.0, 1200.0))])
+    sweep.run_sweep(base, cases, tmp_path / "p")
+    t = sweep.read_table(tmp_path / "p")
+    line = sweep.plot_metric(t, "param.speed", "car.peak_deceleration", tmp_path / "l.png",
+                             hue="param.cabin.mass")
+    heat = sweep.plot_heatmap(t, "param.speed", "param.cabin.mass", "car.dynamic_crush",
+                              tmp_path / "h.png")
+    assert line.stat().st_size > 1000 and heat.stat().st_size > 1000
+    with pytest.raises(ValueError, match="not in the sweep table"):
+        sweep.plot_metric(t, "param.sped", "car.peak_deceleration", tmp_path / "x.png")
