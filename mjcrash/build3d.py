@@ -55,7 +55,7 @@ from .build import (
 from .model import AnyElement, Belt, Scenario
 from .native import ensure_plugin_loaded
 from .planar import (
-    BarrierImpact3D, DeformableBarrier, Layout, OffsetBarrier, Pole, RigidWall, Vehicle3D,
+    BARRIER_THICKNESS, BarrierImpact3D, DeformableBarrier, Layout, OffsetBarrier, Pole, RigidWall, Vehicle3D,
     VehicleImpact3D, layout,
 )
 
@@ -69,6 +69,8 @@ CONTACT_DAMPRATIO = 1.0
 TYRE_SLIP = 0.1
 #: z band (m) of the load paths' boxes: the bumper height
 PATH_Z = (0.25, 0.75)
+#: m, clearance on each side of a path box (neighbours never touch edge to edge)
+PATH_GAP = 0.001
 #: m, bottom of the cabin's collision box
 CABIN_Z0 = 0.2
 #: m, height of the deformable barrier face's lower edge above the ground
@@ -282,6 +284,8 @@ class _Builder:
                 body.ipos = [0.0, 0.0, 0.0]
                 body.iquat = [1.0, 0.0, 0.0, 0.0]
                 body.inertia = _box_inertia(law_mass, (2 * size[0], 2 * size[1], 2 * size[2]))
+                joint = self.spec.joint(f"barrier/face{j}")
+                joint.range = [0.0, b.depth + BARRIER_THICKNESS]  # no way out of the block
                 g = self.spec.geom(f"barrier/face{j}")
                 g.size = list(size)
                 self.partner_geoms.append(f"barrier/face{j}")
@@ -351,7 +355,7 @@ class _Builder:
             body.add_joint(name=f"{name}/path{i}", type=mujoco.mjtJoint.mjJNT_SLIDE,
                            axis=[1.0, 0.0, 0.0], range=[-v.length, 0.0])
             body.add_geom(name=f"{name}/path{i}", type=mujoco.mjtGeom.mjGEOM_BOX,
-                          size=[0.5 * depth, 0.5 * w, zh], pos=[-0.5 * depth, 0.0, 0.0],
+                          size=[0.5 * depth, 0.5 * w - PATH_GAP, zh], pos=[-0.5 * depth, 0.0, 0.0],
                           material="interface", group=0)
             paths.append(dict(index=i, y=y, width=w, share=share, mass=mp, front=a, depth=depth,
                               izz=inertia[2]))
@@ -482,11 +486,12 @@ class _Builder:
             pair.friction = [friction, friction, 0.005, 0.0001, 0.0001]
             pair.margin = 0.0
             pair.gap = 0.0
-        for v in self.vehicles:
-            for p in v["paths"]:
-                j = self.spec.joint(f"{v['name']}/path{p['index']}")
-                j.solref_limit = [tau, CONTACT_DAMPRATIO]
-                j.solimp_limit = [CONTACT_IMPEDANCE, CONTACT_IMPEDANCE, 0.001, 0.5, 2.0]
+        stops = [f"{v['name']}/path{p['index']}" for v in self.vehicles for p in v["paths"]]
+        stops += [f["joint"] for f in self.faces]
+        for name in stops:
+            j = self.spec.joint(name)
+            j.solref_limit = [tau, CONTACT_DAMPRATIO]
+            j.solimp_limit = [CONTACT_IMPEDANCE, CONTACT_IMPEDANCE, 0.001, 0.5, 2.0]
 
     def stiffness(self, model: mujoco.MjModel) -> tuple[float, float]:
         """(omega_el, damping rate) of the compiled model at its impact configuration."""

@@ -117,8 +117,15 @@ def vehicle_metrics(result: Result, vehicle: Vehicle, impact_speed: float,
 
 
 def metrics(result: Result) -> Metrics:
-    """All metrics of a Result (see the module docstring)."""
+    """All metrics of a Result (see the module docstring); 3D runs get
+    :class:`mjcrash.metrics3d.Metrics3D` (a Metrics with the 3D fields added)."""
     sc = result.scenario
+    from .planar import SCENARIO_TYPES_3D
+
+    if isinstance(sc, tuple(SCENARIO_TYPES_3D.values())):
+        from .metrics3d import metrics3d
+
+        return metrics3d(result)
     e0 = float(result["energy/kinetic"][0])
     absorbed = float(result["energy/absorbed"][-1])
     common = dict(scenario=sc.kind, energy_balance_error=result.energy_error,

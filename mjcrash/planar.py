@@ -108,7 +108,7 @@ class BumperBeam:
     """
 
     k: float = 1.0e6
-    yield_force: float = 50.0e3
+    yield_force: float = 15.0e3
     c: float = 0.0
 
     def __post_init__(self) -> None:

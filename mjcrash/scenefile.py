@@ -44,6 +44,36 @@ The dicts of :func:`to_dict`/:func:`from_dict` have the file's structure (SI num
 from :func:`to_dict`; :func:`from_dict` also reads unit strings): they are what a
 result stores as metadata and what sweeps modify. ``loads(dumps(s)) == s``.
 
+3D scenes (:mod:`mjcrash.planar`: ``type = "barrier_3d"`` or ``"vehicle_to_vehicle_3d"``)
+use the same [[vehicle]] tables (a 1-D vehicle description as it is) plus an optional
+``[vehicle.planar]`` table (the :class:`~mjcrash.planar.Vehicle3D` fields: paths,
+path_edges, path_shares, yaw_inertia, ...) with an optional ``[vehicle.planar.beam]``
+(:class:`~mjcrash.planar.BumperBeam`), and, for barrier_3d, a ``[barrier]`` table
+(``type`` = rigid_wall | offset_rigid | offset_deformable | pole)::
+
+    [scenario]
+    type = "barrier_3d"
+    speed = "64 km/h"
+    ground_friction = 0.7
+
+    [barrier]
+    type = "offset_rigid"
+    overlap = "25 %"
+    side = "left"
+
+    [[vehicle]]
+    name = "car"
+    ...
+    [vehicle.planar]
+    paths = 4
+    yaw_inertia = "2900 kg*m^2"
+    [vehicle.planar.beam]
+    yield_force = "20 kN"
+
+Angles are plain numbers in rad or strings in degrees (``"30 deg"``); fractions may be
+given in percent (``"25 %"``); a yaw inertia is a number (kg m^2) or a string with
+units of mass times length squared.
+
 Every error is a :class:`ValueError` naming the source, the TOML path of the field
 (``car.toml: vehicle[0].element[2].unloading_stiffness``), the value and the rule.
 """
@@ -52,6 +82,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import math
 import os
 import tomllib
 from collections.abc import Mapping, Sequence
@@ -84,6 +115,18 @@ from .model import (
     Vehicle,
     VehicleImpact,
 )
+from .planar import (
+    BARRIER_TYPES,
+    SCENARIO_TYPES_3D,
+    BarrierImpact3D,
+    BumperBeam,
+    DeformableBarrier,
+    OffsetBarrier,
+    Pole,
+    RigidWall,
+    Vehicle3D,
+    VehicleImpact3D,
+)
 
 __all__ = ["FIELDS", "Field", "dump", "dumps", "from_dict", "load", "loads", "to_dict"]
 
@@ -94,13 +137,14 @@ class Field:
 
     kind: "quantity" (a number of ``dimension``), "text" (a string, passed through),
         "flag" (true/false), "size" (three lengths), "curve" (the (deflection, force)
-        table of :class:`~mjcrash.model.Crush`) or "series" (an array of ``dimension``
-        with an optional ``<name>_unit`` key beside it).
+        table of :class:`~mjcrash.model.Crush`), "series" (an array of ``dimension``
+        with an optional ``<name>_unit`` key beside it), "count" (a whole number) or
+        "inertia" (kg m^2: a number, or a string in mass times length squared).
     dimension: a :data:`mjcrash.units.DIMENSIONS` name, for quantity and series.
     required: the file must give it (the dataclass has no usable default).
     """
 
-    kind: Literal["quantity", "text", "flag", "size", "curve", "series"]
+    kind: Literal["quantity", "text", "flag", "size", "curve", "series", "count", "inertia"]
     dimension: str = "dimensionless"
     required: bool = False
 
@@ -174,6 +218,36 @@ FIELDS: Mapping[type, Mapping[str, Field]] = MappingProxyType({
         "interface_mass": _q("mass"), "interface_stiffness": _q("stiffness"),
     }),
     SledTest: MappingProxyType({**_RUN, "speed": _q("velocity")}),
+    # 3D scenes (mjcrash.planar)
+    BumperBeam: MappingProxyType({
+        "k": _q("stiffness"), "yield_force": _q("force"), "c": _q("damping"),
+    }),
+    Vehicle3D: MappingProxyType({
+        "paths": Field("count"), "path_edges": Field("series", "length"),
+        "path_shares": Field("series", "dimensionless"), "path_mass": _q("mass"),
+        "body": _TEXT, "yaw_inertia": Field("inertia"), "cg_to_front": _q("length"),
+        "crush_zone": _q("length"), "wheelbase": _q("length"), "track": _q("length"),
+        "braked": _FLAG,
+    }),
+    RigidWall: MappingProxyType({"angle": _q("dimensionless")}),
+    OffsetBarrier: MappingProxyType({"overlap": _q("dimensionless"), "side": _TEXT}),
+    DeformableBarrier: MappingProxyType({
+        "overlap": _q("dimensionless"), "side": _TEXT, "width": _q("length"),
+        "depth": _q("length"), "height": _q("length"), "mass": _q("mass"),
+        "segments": Field("count"), "loading": Field("curve"),
+        "unloading_stiffness": _q("stiffness"), "unloading_exponent": _q("dimensionless"),
+        "loading_damping": _q("damping"),
+    }),
+    Pole: MappingProxyType({"diameter": _q("length"), "offset": _q("length")}),
+    BarrierImpact3D: MappingProxyType({
+        **_RUN, "speed": _q("velocity", True), "ground_friction": _q("dimensionless"),
+        "contact_friction": _q("dimensionless"),
+    }),
+    VehicleImpact3D: MappingProxyType({
+        **_RUN, "speed_a": _q("velocity"), "speed_b": _q("velocity"),
+        "heading": _q("dimensionless"), "offset": _q("length"),
+        "ground_friction": _q("dimensionless"), "contact_friction": _q("dimensionless"),
+    }),
 })
 
 #: scenario class -> its Vehicle fields, filled from [[vehicle]] in this order
@@ -181,13 +255,23 @@ VEHICLE_FIELDS: Mapping[type, tuple[str, ...]] = MappingProxyType({
     BarrierImpact: ("vehicle",),
     VehicleImpact: ("vehicle_a", "vehicle_b"),
     SledTest: ("occupant",),
+    BarrierImpact3D: ("vehicle",),
+    VehicleImpact3D: ("vehicle_a", "vehicle_b"),
 })
+#: scenario class -> its barrier field, filled from [barrier]
+BARRIER_FIELDS: Mapping[type, str] = MappingProxyType({BarrierImpact3D: "barrier"})
+#: every scenario type a scene file may name
+ALL_SCENARIO_TYPES: Mapping[str, type] = MappingProxyType({**SCENARIO_TYPES,
+                                                           **SCENARIO_TYPES_3D})
+#: the [vehicle.planar] table of a 3D scene's vehicle, and its [vehicle.planar.beam]
+PLANAR = "planar"
+BEAM = "beam"
 #: scenario class -> its pulse field, filled from [pulse]
 PULSE_FIELDS: Mapping[type, str] = MappingProxyType({SledTest: "pulse"})
 #: Vehicle field -> its array-of-tables key in a vehicle
 VEHICLE_CHILDREN: Mapping[str, str] = MappingProxyType({"masses": "mass", "elements": "element"})
 
-_TOP = ("scenario", "vehicle", "pulse")
+_TOP = ("scenario", "vehicle", "pulse", "barrier")
 _CURVE = ("deflection", "force")
 _CURVE_KEYS = ("deflection", "force", "deflection_unit", "force_unit")
 _COUNT = {
@@ -367,7 +451,31 @@ def _read_value(f: Field, value: object, table: Mapping[str, Any], source: str, 
         unit_key = f"{key}_unit"
         return _series(value, f.dimension, table.get(unit_key), source, where,
                        where[: -len(key)] + unit_key)
+    if f.kind == "count":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise _error(source, where, value, "must be a whole number")
+        return value
+    if f.kind == "inertia":
+        return _inertia(value, source, where)
     raise AssertionError(f.kind)  # pragma: no cover
+
+
+def _inertia(value: object, source: str, where: str) -> float:
+    """A moment of inertia: a number (kg m^2) or a string such as ``"2900 kg*m^2"``."""
+    if isinstance(value, str):
+        try:
+            q = units.UREG.Quantity(value)
+        except Exception as e:  # pint raises several kinds for bad text
+            raise _error(source, where, value, f"not a readable quantity ({e})") from None
+        if not hasattr(q, "check") or not q.check("[mass]*[length]**2"):
+            raise _error(source, where, value,
+                         "must be a moment of inertia (mass times length squared, e.g. "
+                         "'2900 kg*m^2')")
+        out = float(q.to("kg*m**2").magnitude)
+        if not math.isfinite(out):
+            raise _error(source, where, value, "must be finite")
+        return out
+    return units.parse(value, "dimensionless", f"{source}: {where}")
 
 
 def _construct(cls: type, kwargs: dict[str, object], source: str, path: str) -> Any:
@@ -399,6 +507,22 @@ def _read_vehicle(table: Mapping[str, Any], source: str, path: str) -> Vehicle:
     return _construct(Vehicle, kwargs, source, path)
 
 
+def _read_vehicle3d(table: Mapping[str, Any], source: str, path: str) -> Vehicle3D:
+    """A 3D scene's [[vehicle]]: the 1-D vehicle plus its [vehicle.planar] table."""
+    own = {k: v for k, v in table.items() if k != PLANAR}
+    vehicle = _read_vehicle(own, source, path)
+    ppath = _join(path, PLANAR)
+    planar = _table(table.get(PLANAR, {}), source, ppath, "[vehicle.planar]")
+    kwargs = _read_fields(Vehicle3D, planar, source, ppath, "[vehicle.planar]", extra=(BEAM,))
+    if BEAM in planar:
+        bpath = _join(ppath, BEAM)
+        beam = _table(planar[BEAM], source, bpath, "[vehicle.planar.beam]")
+        kwargs[BEAM] = _construct(BumperBeam, _read_fields(BumperBeam, beam, source, bpath,
+                                                           "a bumper beam"), source, bpath)
+    kwargs["vehicle"] = vehicle
+    return _construct(Vehicle3D, kwargs, source, path)
+
+
 def from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Scenario:
     """Build a scenario from the scene-file structure (SI numbers or unit strings).
 
@@ -408,9 +532,9 @@ def from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Scenario:
     _check_keys(top, _TOP, source, "", "a scene file")
     if "scenario" not in top:
         raise ValueError(f"{source}: scenario: missing (a [scenario] table with type = one of "
-                         f"{', '.join(SCENARIO_TYPES)})")
+                         f"{', '.join(ALL_SCENARIO_TYPES)})")
     sc = _table(top["scenario"], source, "scenario", "[scenario]")
-    cls = _kind(sc, SCENARIO_TYPES, source, "scenario", "scenario")
+    cls = _kind(sc, ALL_SCENARIO_TYPES, source, "scenario", "scenario")
     what = f"a {cls.kind} scenario"
     kwargs = _read_fields(cls, sc, source, "scenario", what, extra=("type",))
 
@@ -419,8 +543,27 @@ def from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Scenario:
     if len(vehicles) != len(slots):
         raise ValueError(f"{source}: vehicle: {what} needs {_COUNT[len(slots)]}, "
                          f"got {len(vehicles)}")
+    is3d = cls in SCENARIO_TYPES_3D.values()
     for i, (slot, v) in enumerate(zip(slots, vehicles)):
-        kwargs[slot] = _read_vehicle(v, source, f"vehicle[{i}]")
+        if is3d:
+            kwargs[slot] = _read_vehicle3d(v, source, f"vehicle[{i}]")
+        else:
+            if PLANAR in v:
+                raise _error(source, f"vehicle[{i}].{PLANAR}", v[PLANAR],
+                             f"only a 3D scene's vehicle has a [vehicle.planar]; this is {what}")
+            kwargs[slot] = _read_vehicle(v, source, f"vehicle[{i}]")
+
+    barrier_slot = BARRIER_FIELDS.get(cls)
+    if barrier_slot is None:
+        if "barrier" in top:
+            raise _error(source, "barrier", top["barrier"],
+                         f"only a barrier_3d scenario has a [barrier]; this is {what}")
+    elif "barrier" in top:
+        bt = _table(top["barrier"], source, "barrier", "[barrier]")
+        bcls = _kind(bt, BARRIER_TYPES, source, "barrier", "barrier")
+        kw = _read_fields(bcls, bt, source, "barrier", f"a {bt['type']} barrier",
+                          extra=("type",))
+        kwargs[barrier_slot] = _construct(bcls, kw, source, "barrier")
 
     pulse_slot = PULSE_FIELDS.get(cls)
     if pulse_slot is None:
@@ -465,8 +608,10 @@ def _write_fields(obj: object, kind: str | None = None) -> dict[str, Any]:
         value = getattr(obj, key)
         if value is None:
             continue  # TOML has no null: left out, read back as the default None
-        if f.kind == "quantity":
+        if f.kind in ("quantity", "inertia"):
             out[key] = float(value)
+        elif f.kind == "count":
+            out[key] = int(value)
         elif f.kind in ("size", "series"):
             out[key] = [float(v) for v in value]
         elif f.kind == "curve":
@@ -484,15 +629,31 @@ def _write_vehicle(v: Vehicle) -> dict[str, Any]:
     return out
 
 
+def _write_vehicle3d(v: Vehicle3D) -> dict[str, Any]:
+    assert v.vehicle is not None
+    out = _write_vehicle(v.vehicle)
+    planar = _write_fields(v)
+    planar[BEAM] = _write_fields(v.beam)
+    out[PLANAR] = planar
+    return out
+
+
 def to_dict(scenario: Scenario) -> dict[str, Any]:
     """The scene-file structure of ``scenario``: plain dicts, lists, str, bool and SI
     floats (JSON and TOML friendly). ``from_dict(to_dict(s)) == s``."""
     cls = type(scenario)
     if cls not in VEHICLE_FIELDS:
         raise ValueError(f"to_dict: {scenario!r} is not one of the scenario types "
-                         f"{', '.join(SCENARIO_TYPES)}")
+                         f"{', '.join(ALL_SCENARIO_TYPES)}")
     out: dict[str, Any] = {"scenario": _write_fields(scenario, cls.kind)}
-    out["vehicle"] = [_write_vehicle(getattr(scenario, s)) for s in VEHICLE_FIELDS[cls]]
+    if cls in SCENARIO_TYPES_3D.values():
+        out["vehicle"] = [_write_vehicle3d(getattr(scenario, s)) for s in VEHICLE_FIELDS[cls]]
+    else:
+        out["vehicle"] = [_write_vehicle(getattr(scenario, s)) for s in VEHICLE_FIELDS[cls]]
+    barrier_slot = BARRIER_FIELDS.get(cls)
+    if barrier_slot is not None:
+        barrier = getattr(scenario, barrier_slot)
+        out["barrier"] = _write_fields(barrier, barrier.kind)
     pulse_slot = PULSE_FIELDS.get(cls)
     if pulse_slot is not None:
         pulse = getattr(scenario, pulse_slot)
@@ -527,15 +688,24 @@ def _chunk(header: str, table: Mapping[str, Any]) -> str:
 def dumps(scenario: Scenario) -> str:
     """TOML text of ``scenario`` in SI numbers (kg, m, s, N, ...); ``loads(dumps(s)) == s``.
 
-    The layout is the scene-file layout ([scenario], [[vehicle]], [[vehicle.mass]],
-    [[vehicle.element]], [pulse]); values are written with tomli_w.
+    The layout is the scene-file layout ([scenario], [barrier], [[vehicle]],
+    [vehicle.planar], [vehicle.planar.beam], [[vehicle.mass]], [[vehicle.element]],
+    [pulse]); values are written with tomli_w (angles in rad).
     """
     d = to_dict(scenario)
-    chunks = ["# mjcrash scene; numbers in SI units (kg, m, s, N, N/m, N s/m)\n",
+    chunks = ["# mjcrash scene; numbers in SI units (kg, m, s, N, N/m, N s/m, rad)\n",
               _chunk("[scenario]", d["scenario"])]
+    if "barrier" in d:
+        chunks.append(_chunk("[barrier]", d["barrier"]))
     for v in d["vehicle"]:
-        own = {k: x for k, x in v.items() if k not in VEHICLE_CHILDREN.values()}
+        own = {k: x for k, x in v.items()
+               if k not in VEHICLE_CHILDREN.values() and k != PLANAR}
         chunks.append(_chunk("[[vehicle]]", own))
+        if PLANAR in v:
+            planar = {k: x for k, x in v[PLANAR].items() if k != BEAM}
+            chunks.append(_chunk(f"[vehicle.{PLANAR}]", planar))
+            if BEAM in v[PLANAR]:
+                chunks.append(_chunk(f"[vehicle.{PLANAR}.{BEAM}]", v[PLANAR][BEAM]))
         chunks.extend(_chunk("[[vehicle.mass]]", m) for m in v["mass"])
         chunks.extend(_chunk("[[vehicle.element]]", e) for e in v.get("element", []))
     if "pulse" in d:
