@@ -45,7 +45,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from . import scenefile, units
-from .model import ELEMENT_TYPES, PULSE_TYPES, SCENARIO_TYPES, Mass, Scenario
+from .model import ELEMENT_TYPES, PULSE_TYPES, Mass, Scenario
 
 #: units of bare numbers in --vary texts, by dimension (the units of the field)
 CLI_UNITS: Mapping[str, str] = {
@@ -146,7 +146,7 @@ def _targets(d: dict[str, Any], name: str) -> list[tuple[dict[str, Any], str, st
             key = "speed_a"
         if key in ("type", "title"):
             raise ValueError(f"parameter {name!r}: scenario.{key} is not a number")
-        cls = SCENARIO_TYPES[scenario["type"]]
+        cls = scenefile.ALL_SCENARIO_TYPES[scenario["type"]]
         if key in scenefile.FIELDS[cls]:
             return [(scenario, key, "scenario")]
         options = [k for k in scenefile.FIELDS[cls] if k not in ("title",)]
@@ -186,7 +186,7 @@ def _hint(word: str, options: Sequence[str]) -> str:
 
 def _class_of(table: Mapping[str, Any], what: str) -> type:
     if what == "scenario":
-        return SCENARIO_TYPES[table["type"]]
+        return scenefile.ALL_SCENARIO_TYPES[table["type"]]
     if what == "pulse":
         return PULSE_TYPES[table["type"]]
     if "type" in table:
@@ -291,7 +291,11 @@ def flatten_metrics(m: Any) -> dict[str, float]:
                     if isinstance(x, dict):
                         for e, y in x.items():
                             out[f"{v['vehicle']}.absorbed.{e}"] = _num(y)
-                    elif not isinstance(x, (list, tuple)):
+                    elif isinstance(x, (list, tuple)):  # e.g. the crush profile
+                        for i, y in enumerate(x):
+                            if isinstance(y, (int, float)) or y is None:
+                                out[f"{v['vehicle']}.{k}.{i}"] = _num(y)
+                    else:
                         out[f"{v['vehicle']}.{k}"] = _num(x)
         elif isinstance(value, (int, float)) or value is None:
             out[key] = _num(value)
@@ -338,15 +342,16 @@ def _run_chunk_threads(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, fl
 
     rows: list[dict[str, Any] | None] = [None] * len(chunk)
     groups: dict[tuple, list[tuple[int, BuiltModel]]] = {}
+    alone: list[int] = []
     t0 = time.perf_counter()
     for i, values in enumerate(chunk):
         row = {"case": case_key(values), **{f"param.{k}": float(v) for k, v in values.items()}}
         try:
             sc = scenefile.from_dict(apply(scene, values), source="sweep case")
-            built = build(sc)
-            if not isinstance(built, BuiltModel):  # 3D and other models: one by one
-                rows[i] = run_case(scene, values)
+            if sc.kind not in ("rigid_barrier", "vehicle_to_vehicle", "sled"):
+                alone.append(i)  # 3D models: one case per Python thread (C rollouts overlap)
                 continue
+            built = build(sc)
             sig = (nsteps(built), built.timestep, built.model.nq, built.model.nu,
                    built.model.ntendon, built.model.npluginstate)
             groups.setdefault(sig, []).append((i, built))
@@ -355,6 +360,12 @@ def _run_chunk_threads(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, fl
             rows[i] = row
         else:
             rows[i] = rows[i] or row
+    if alone:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=nthread) as pool:
+            for i, row in zip(alone, pool.map(lambda j: run_case(scene, chunk[j]), alone)):
+                rows[i] = row
     for members in groups.values():
         steps = record_many([b for _, b in members], nthread=nthread)
         for (i, built), st in zip(members, steps):
