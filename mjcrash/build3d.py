@@ -22,9 +22,9 @@ Contact: explicit ``<pair>`` contacts only (every geom has contype = conaffinity
 between each path and the cabin box of a vehicle and each rigid shape or face strip of
 the partner (or of the other vehicle). MuJoCo contact is a near-rigid barrier here,
 not a crush spring: solref = (tau, 1) is mass-scaled (critically damped, time
-constant tau), solimp = (0.99, 0.99, 0.001), so a path's penetration under a force
-F is about 0.01 tau^2 F / m_path (below a millimetre); the crush law is in the
-elements behind. tau = 1 / omega_el, where omega_el is the highest natural frequency
+constant tau), solimp = (0.995, 0.995, 0.001), so a path's penetration under a force
+F is about 0.005 tau^2 F / m_path (about a millimetre at the peak of a 56 km/h wall
+impact); the crush law is in the elements behind. tau = 1 / omega_el, where omega_el is the highest natural frequency
 of the elements on the model's masses: the contact on an interface mass is as stiff
 as the stiffest element, and the timestep rule h * omega_max <= 0.1 covers both.
 
@@ -62,8 +62,8 @@ from .planar import (
 __all__ = ["BuiltModel3D", "ElementSlot3D", "FaceSlot", "PathSlot", "RiderSlot", "TyreSlot",
            "VehicleSlot", "build3d", "CONTACT_IMPEDANCE", "TYRE_SLIP"]
 
-#: solimp d of every contact (and path stop): 1 % of a force shows up as penetration
-CONTACT_IMPEDANCE = 0.99
+#: solimp d of every contact (and path stop): 0.5 % of a force shows up as penetration
+CONTACT_IMPEDANCE = 0.995
 CONTACT_DAMPRATIO = 1.0
 #: m/s, sliding speed below which the tyre friction force is proportional to it
 TYRE_SLIP = 0.1

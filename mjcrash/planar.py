@@ -620,10 +620,11 @@ class VehicleImpact3D(Scenario):
     """Two 3D vehicles, in contact at t = 0.
 
     Vehicle a starts at the origin heading +x; vehicle b's centre of mass starts at
-    lateral position ``offset`` (m, + left of a's centreline) ahead of a, heading
+    lateral position ``offset`` (m, + left of a's centreline) and at ``longitudinal``
+    (m, along a's axis; None: ahead of a, where the outlines just touch), heading
     ``heading`` (rad, counterclockwise from a's heading: pi is head-on, pi/2 crosses
-    from a's right to its left), moved along a's axis until the outlines just touch.
-    Speeds are along each vehicle's own heading (m/s; b may stand still).
+    from a's right to its left). Speeds are along each vehicle's own heading (m/s; b
+    may stand still). :meth:`swapped` gives the same event seen from b.
     """
 
     vehicle_a: Vehicle3D | None = None
@@ -632,6 +633,7 @@ class VehicleImpact3D(Scenario):
     speed_b: float = 0.0
     heading: float = math.pi
     offset: float = 0.0
+    longitudinal: float | None = None
     ground_friction: float = 0.7
     contact_friction: float = 0.3
     kind: ClassVar[str] = "vehicle_to_vehicle_3d"
@@ -647,6 +649,8 @@ class VehicleImpact3D(Scenario):
             _fail(o, "vehicle_b", self.vehicle_b.name, "the two vehicles need different names")
         for attr in ("speed_a", "speed_b", "heading", "offset"):
             object.__setattr__(self, attr, _finite(o, attr, getattr(self, attr)))
+        if self.longitudinal is not None:
+            object.__setattr__(self, "longitudinal", _finite(o, "longitudinal", self.longitudinal))
         object.__setattr__(self, "ground_friction",
                            _friction(o, "ground_friction", self.ground_friction))
         object.__setattr__(self, "contact_friction",
@@ -674,6 +678,13 @@ class VehicleImpact3D(Scenario):
         pa = self.vehicle_a.outline()
         c, s = math.cos(self.heading), math.sin(self.heading)
         pb = [(c * x - s * y, s * x + c * y + self.offset) for x, y in self.vehicle_b.outline()]
+        if self.longitudinal is not None:
+            x = self.longitudinal
+            depth = _overlap([(px + x, py) for px, py in pb], pa)
+            if depth > OVERLAP_TOL:
+                _fail("VehicleImpact3D", "longitudinal", x,
+                      f"the outlines of the two vehicles overlap by {depth:.6g} m at t = 0")
+            return (x, self.offset)
         x = _first_contact(pa, pb)
         if x is None:
             _fail("VehicleImpact3D", "offset", self.offset,
@@ -688,13 +699,33 @@ class VehicleImpact3D(Scenario):
         c, s = math.cos(self.heading), math.sin(self.heading)
         # a's centre of mass in b's frame: R(-heading) (-(x, y))
         return replace(self, vehicle_a=self.vehicle_b, vehicle_b=self.vehicle_a,
-                       speed_a=self.speed_b, speed_b=self.speed_a,
-                       heading=-self.heading, offset=s * x - c * y)
+                       speed_a=self.speed_b, speed_b=self.speed_a, heading=-self.heading,
+                       offset=s * x - c * y, longitudinal=-c * x - s * y)
 
 
 SCENARIO_TYPES_3D: dict[str, type[Scenario]] = {
     c.kind: c for c in (BarrierImpact3D, VehicleImpact3D)
 }
+
+
+#: m, how far two outlines may overlap at t = 0 (rounding of placed positions)
+OVERLAP_TOL = 1e-6
+
+
+def _overlap(pa: list | tuple, pb: list | tuple) -> float:
+    """Penetration depth (m) of two convex polygons by the separating-axis test:
+    negative when they are apart, zero when they touch."""
+    depth = math.inf
+    for poly in (pa, pb):
+        for i in range(len(poly)):
+            (x1, y1), (x2, y2) = poly[i], poly[(i + 1) % len(poly)]
+            nx, ny = y2 - y1, x1 - x2
+            norm = math.hypot(nx, ny)
+            nx, ny = nx / norm, ny / norm
+            a = [nx * x + ny * y for x, y in pa]
+            b = [nx * x + ny * y for x, y in pb]
+            depth = min(depth, min(max(a), max(b)) - max(min(a), min(b)))
+    return depth
 
 
 def _first_contact(pa: list | tuple, pb: list | tuple) -> float | None:

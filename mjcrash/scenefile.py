@@ -245,7 +245,7 @@ FIELDS: Mapping[type, Mapping[str, Field]] = MappingProxyType({
     }),
     VehicleImpact3D: MappingProxyType({
         **_RUN, "speed_a": _q("velocity"), "speed_b": _q("velocity"),
-        "heading": _q("dimensionless"), "offset": _q("length"),
+        "heading": _q("dimensionless"), "offset": _q("length"), "longitudinal": _q("length"),
         "ground_friction": _q("dimensionless"), "contact_friction": _q("dimensionless"),
     }),
 })

@@ -1,0 +1,327 @@
+"""3D runs against physics: the 1-D answer at full width, mirror symmetry, pole and
+offset behaviour, momentum and energy, the deformable face's law, the tyre law,
+the swap of two vehicles, and the fidelity of the model and its records."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import mujoco
+import mujoco.batch
+import numpy as np
+import pytest
+
+from mjcrash import laws, scenes
+from mjcrash.build import build
+from mjcrash.build3d import BuiltModel3D
+from mjcrash.metrics import metrics
+from mjcrash.metrics3d import Metrics3D
+from mjcrash.planar import (
+    BarrierImpact3D, DeformableBarrier, OffsetBarrier, Pole, PoleMissWarning, RigidWall, Vehicle3D,
+)
+from mjcrash.result import Result
+from mjcrash.simulate import SimulationError, run, simulate
+from mjcrash.simulate3d import record3d, vehicle_kinematics
+
+G0 = 9.80665
+ONE_D = scenes.load("frontal_56kph")  # the 1-D demo car (bumper, rails, engine, cabin, occupant)
+CAR = scenes.load("wall_3d_56kph").vehicle  # the built-in 3D car
+
+
+def impact(barrier=RigidWall(), vehicle: Vehicle3D = CAR, speed: float = 32 / 3.6,
+           duration: float = 0.15, **kw) -> BarrierImpact3D:
+    return BarrierImpact3D(vehicle=vehicle, barrier=barrier, speed=speed, duration=duration, **kw)
+
+
+@pytest.fixture(scope="module")
+def wall_runs():
+    """(1-D result, 3D result) of the demo car at 56 km/h, full-width rigid wall."""
+    sc3 = BarrierImpact3D(vehicle=Vehicle3D(vehicle=ONE_D.vehicle), speed=ONE_D.speed,
+                          duration=ONE_D.duration)
+    return simulate(ONE_D), simulate(sc3)
+
+
+def test_full_width_wall_gives_zero_yaw_and_the_1d_answer(wall_runs) -> None:
+    one, three = wall_runs
+    assert np.abs(three["car/body/yaw"]).max() < 1e-12, "no yaw"
+    assert np.abs(three["car/body/y"]).max() < 1e-12, "no sideways motion"
+    m1, m3 = metrics(one).vehicles[0], metrics(three).vehicles[0]
+    for field in ("peak_deceleration", "dynamic_crush", "delta_v", "rebound_velocity"):
+        a, b = getattr(m1, field), getattr(m3, field)
+        assert b == pytest.approx(a, rel=1e-2), f"{field}: 3D {b:.6g} vs 1-D {a:.6g}"
+    assert m3.dynamic_crush_time == pytest.approx(m1.dynamic_crush_time, abs=1e-3)
+    assert m3.peak_deceleration_time == pytest.approx(m1.peak_deceleration_time, abs=1e-3)
+    assert three["energy/absorbed"][-1] == pytest.approx(one["energy/absorbed"][-1], rel=1e-2)
+    crush = [three[f"car/path{i}/crush"] for i in range(4)]
+    assert max(np.abs(c - crush[0]).max() for c in crush) < 1e-6, "the paths crush alike"
+
+
+def test_builtin_3d_car_gives_the_1d_answer_at_full_width() -> None:
+    from mjcrash.model import BarrierImpact
+
+    sc = scenes.load("wall_3d_56kph")
+    one = metrics(simulate(BarrierImpact(vehicle=CAR.vehicle, speed=sc.speed,
+                                         duration=sc.duration))).vehicles[0]
+    three = metrics(simulate(sc)).vehicles[0]
+    for field in ("peak_deceleration", "dynamic_crush", "delta_v"):
+        assert getattr(three, field) == pytest.approx(getattr(one, field), rel=1e-2), field
+
+
+@pytest.mark.parametrize("left,right,tol", [
+    (OffsetBarrier(0.25, "left"), OffsetBarrier(0.25, "right"), 1e-6),
+    (DeformableBarrier(side="left"), DeformableBarrier(side="right"), 1e-6),
+    # MuJoCo's box-cylinder collision is not bit-symmetric under mirroring
+    (Pole(offset=0.45), Pole(offset=-0.45), 5e-3),
+    (RigidWall(angle=0.4), RigidWall(angle=-0.4), 1e-6),
+], ids=["offset_rigid", "offset_deformable", "pole", "oblique_wall"])
+def test_mirrored_overlaps_give_mirrored_yaw(left, right, tol: float) -> None:
+    rl = simulate(impact(left, speed=56 / 3.6, duration=0.12))
+    rr = simulate(impact(right, speed=56 / 3.6, duration=0.12))
+    yaw_l, yaw_r = rl["car/body/yaw"], rr["car/body/yaw"]
+    assert abs(yaw_l[-1]) > 0.05, "an offset impact yaws the car"
+    mirrored = lambda a, b: np.abs(a - b).max() <= tol * np.abs(a).max() + 1e-9  # noqa: E731
+    assert mirrored(yaw_l, -yaw_r), "yaw mirrored"
+    assert mirrored(rl["car/body/y"], -rr["car/body/y"]), "lateral motion mirrored"
+    assert mirrored(rl["car/body/x"], rr["car/body/x"])
+    deepest = max(rl[f"car/path{i}/crush"].max() for i in range(4))
+    for i in range(4):
+        assert np.abs(rl[f"car/path{i}/crush"] - rr[f"car/path{3 - i}/crush"]).max() <= \
+            tol * deepest + 1e-6, f"path {i} mirrors path {3 - i}"
+
+
+def test_centred_pole_gives_zero_yaw_and_a_narrower_deeper_crush_than_the_wall() -> None:
+    pole = metrics(simulate(impact(Pole()))).vehicles[0]
+    wall = metrics(simulate(impact(RigidWall()))).vehicles[0]
+    # (zero but for MuJoCo's box-cylinder collision, which is not bit-symmetric)
+    assert abs(pole.yaw_end) < 1e-5 and abs(pole.peak_yaw_rate) < 1e-3, "centred: no yaw"
+    assert max(pole.crush_profile) > 1.3 * max(wall.crush_profile), "deeper"
+    wide = lambda prof: sum(c > 0.5 * max(prof) for c in prof)  # noqa: E731
+    assert wide(pole.crush_profile) == 2 and wide(wall.crush_profile) == 4, "narrower"
+    assert pole.crush_profile[0] < 0.2 * pole.crush_profile[1], "the rails beside the pole"
+    assert pole.crush_profile[0] > 0.0, "... are loaded through the bumper beam"
+    assert max(wall.crush_profile) - min(wall.crush_profile) < 1e-6
+
+
+@pytest.mark.parametrize("offset,sign", [(0.45, 1.0), (-0.45, -1.0)])
+def test_offset_pole_yaws_toward_the_struck_side(offset: float, sign: float) -> None:
+    m = metrics(simulate(impact(Pole(offset=offset)))).vehicles[0]
+    # struck on the left (+y) the car turns left: positive (counterclockwise) yaw
+    assert sign * m.yaw_end > math.radians(2.0), f"yaw {math.degrees(m.yaw_end):.2f} deg"
+    assert sign * m.peak_yaw_rate > 0.3
+    # the pole stands between the two paths of the struck side
+    struck = m.crush_profile[2:] if sign > 0 else m.crush_profile[:2]
+    assert min(struck) > 20 * max(set(m.crush_profile) - set(struck))
+
+
+@pytest.mark.parametrize("scene", ["car_to_car_offset_50kph", "oblique_low_overlap_56kph",
+                                   "car_into_side_50kph"])
+def test_vehicle_to_vehicle_conserves_momentum_and_closes_the_ledger(scene: str) -> None:
+    sc = replace(scenes.load(scene), ground_friction=0.0)
+    r = simulate(sc)
+    ma, mb = (v.total_mass for v in sc.vehicles3d)
+    pb = sc.speed_b * np.array([math.cos(sc.heading), math.sin(sc.heading)])
+    p0 = np.array([ma * sc.speed_a, 0.0]) + mb * pb
+    scale = ma * sc.speed_a + mb * sc.speed_b
+    for k, p in (("momentum/p_x", p0[0]), ("momentum/p_y", p0[1])):
+        assert np.abs(r[k] - p).max() < 1e-7 * scale, f"{k} drifts"
+    x_b, y_b = sc.b_position()
+    l0 = mb * (x_b * pb[1] - y_b * pb[0])
+    lz = r["momentum/l_z"]
+    assert np.abs(lz - lz[0]).max() < 1e-5 * scale * 5.0, "angular momentum drifts"
+    assert lz[0] == pytest.approx(l0, rel=1e-3, abs=1e-6 * scale)
+    assert r.energy_error < 5e-3
+    e = r["energy/kinetic"] + r["energy/elastic"] + r["energy/absorbed"] - r["energy/external"]
+    assert np.allclose(e + r["energy/balance"], e[0], rtol=1e-9, atol=1e-6), "ledger identity"
+    assert np.allclose(r["energy/external"], -(r["energy/contact"] + r["energy/tyres"]))
+    assert np.abs(r["energy/tyres"]).max() == 0.0
+
+
+def test_tyres_take_momentum_by_their_forces() -> None:
+    sc = scenes.load("car_into_side_50kph")  # tyre friction 0.7: the struck car slides
+    r = simulate(sc)
+    fx = np.zeros(len(r.time))
+    fy = np.zeros(len(r.time))
+    for v in sc.vehicles3d:
+        psi = r[f"{v.name}/body/heading"]
+        tx, ty = r[f"{v.name}/tyres/f_x"], r[f"{v.name}/tyres/f_y"]
+        fx += np.cos(psi) * tx - np.sin(psi) * ty
+        fy += np.sin(psi) * tx + np.cos(psi) * ty
+    dt = np.diff(r.time)
+    cum = lambda f: np.concatenate([[0.0], np.cumsum(0.5 * dt * (f[1:] + f[:-1]))])  # noqa: E731
+    impulse = np.stack([cum(fx), cum(fy)], axis=1)
+    drift = np.stack([r["momentum/p_x"] - r["momentum/p_x"][0],
+                      r["momentum/p_y"] - r["momentum/p_y"][0]], axis=1)
+    size = np.abs(impulse).max()
+    assert size > 100.0, "the tyres act"
+    assert np.allclose(drift, impulse, atol=1e-2 * size), "momentum changes by the tyres' impulse"
+
+
+def test_swapping_the_two_vehicles_swaps_the_answers() -> None:
+    sc = scenes.load("oblique_low_overlap_56kph")
+    a, b = metrics(simulate(sc)).vehicles
+    b2, a2 = metrics(simulate(sc.swapped())).vehicles
+    for mine, theirs in ((a, a2), (b, b2)):
+        assert mine.vehicle == theirs.vehicle
+        for field in ("delta_v_x", "delta_v_y", "yaw_end", "peak_yaw_rate",
+                      "peak_deceleration", "max_path_crush", "delta_v_resultant"):
+            x, y = getattr(mine, field), getattr(theirs, field)
+            assert y == pytest.approx(x, rel=1e-6, abs=1e-9), f"{mine.vehicle}.{field}"
+        assert theirs.crush_profile == pytest.approx(mine.crush_profile, rel=1e-6, abs=1e-9)
+        assert theirs.separation_time == mine.separation_time
+
+
+def test_deformable_barrier_face_absorbs_by_its_law() -> None:
+    sc = scenes.load("moderate_overlap_64kph")
+    r = simulate(sc)
+    odb = sc.barrier
+    total = 0.0
+    for j in range(odb.segments):
+        base = f"barrier/face{j}"
+        x, f, absorbed = r[f"{base}/deflection"], r[f"{base}/force"], r[f"{base}/absorbed"]
+        p = laws.pack(odb.segment_law(j))
+        # samples inside a monotonic loading stretch (new maxima on both sides)
+        rising = np.diff(x, prepend=-1.0) > 0
+        loading = rising & np.roll(rising, -1) & (x >= np.maximum.accumulate(x)) & (x > 0)
+        if x.max() < 1e-3:  # the outboard strip beside the car
+            assert absorbed[-1] == pytest.approx(0.0, abs=1.0)
+            continue
+        assert loading.sum() > 100
+        law = laws.crush_loading(p, x[loading])
+        exact = np.isclose(f[loading], law, rtol=1e-9)
+        # on the loading curve at the samples (the light strip rings a little near the
+        # end of loading, between samples: there it may be just below the curve)
+        assert exact.mean() > 0.9, f"strip {j} loads along its share of the face law"
+        assert np.all(f[loading] <= law * (1 + 1e-9)) and np.allclose(f[loading], law, rtol=1e-2)
+        # absorbed = area under the loading curve to the largest crush, less the
+        # linear unloading triangle F_m^2 / (2 k_u)
+        dm = x.max()
+        grid = np.linspace(0.0, dm, 20001)
+        fm = float(laws.crush_loading(p, np.array([dm]))[0])
+        expected = np.trapezoid(laws.crush_loading(p, grid), grid) - 0.5 * fm ** 2 / p[1]
+        assert absorbed[-1] == pytest.approx(expected, rel=1e-2), f"strip {j} absorbs its law"
+        total += absorbed[-1]
+    assert r["barrier/face/absorbed"][-1] == pytest.approx(total, rel=1e-9, abs=1.0)
+    m = metrics(r)
+    assert isinstance(m, Metrics3D) and m.barrier_absorbed == pytest.approx(total, abs=1.0)
+    assert 0.2 < total / r["energy/kinetic"][0] < 0.8, "the face takes a good share"
+
+
+def test_a_pole_that_misses_warns_and_the_run_shows_it() -> None:
+    with pytest.warns(PoleMissWarning, match="misses the vehicle"):
+        sc = impact(Pole(offset=1.5), duration=0.05)
+    r = simulate(sc)
+    assert np.abs(r["car/contact/force"]).max() == 0.0, "no contact"
+    assert max(r[f"car/path{i}/crush"].max() for i in range(4)) == 0.0
+    assert np.allclose(r["car/body/v_x"], sc.speed, rtol=1e-12), "free-rolling: no slowing"
+    m = metrics(r).vehicles[0]
+    assert m.separation_time is None and m.delta_v_x == pytest.approx(0.0, abs=1e-12)
+
+
+def test_braked_tyres_slow_the_car_at_mu_g() -> None:
+    with pytest.warns(PoleMissWarning):
+        sc = impact(Pole(offset=1.5), vehicle=replace(CAR, braked=True), duration=0.2,
+                    ground_friction=0.7)
+    r = simulate(sc)
+    assert r["car/body/delta_v_x"][-1] == pytest.approx(0.7 * G0 * 0.2, rel=1e-3)
+    assert r["energy/tyres"][-1] == pytest.approx(
+        r["energy/kinetic"][0] - r["energy/kinetic"][-1], rel=1e-3)
+    assert r.energy_error < 1e-4
+
+
+def test_contact_is_a_near_rigid_barrier(wall_runs) -> None:
+    _, r = wall_runs
+    # a path's front passes the wall plane by its x (the wall face is at its start)
+    front = np.max([r[f"car/path{i}/x"] for i in range(4)], axis=0)
+    # the light path's first touch at 15.6 m/s: about v tau / e; then under the crush load
+    assert 1e-4 < front.max() < 3e-3, f"penetration {front.max() * 1e3:.3f} mm at impact"
+    later = front[r.time > 0.01]
+    assert later.max() < 1e-3, f"penetration {later.max() * 1e3:.3f} mm under load"
+    assert r["energy/contact"][-1] < 0.01 * r["energy/kinetic"][0]
+    assert r.energy_error < 1e-3
+
+
+def test_kinematics_and_records_match_mujoco() -> None:
+    built = build(scenes.load("moderate_overlap_64kph"))
+    assert isinstance(built, BuiltModel3D)
+    steps = record3d(built)
+    m = built.model
+    d = mujoco.MjData(m)
+    for k in (0, 900, 2700):
+        d.qpos[:] = steps.qpos[k]
+        d.qvel[:] = steps.qvel[k]
+        mujoco.mj_forward(m, d)
+        mass = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, mass)
+        ke = 0.5 * d.qvel @ mass @ d.qvel
+        (vs,) = built.vehicles
+        kin = vehicle_kinematics(vs, steps.qpos[k:k + 1], steps.qvel[k:k + 1])
+        faces = sum(0.5 * f.mass * d.qvel[f.dof] ** 2 for f in built.faces)
+        assert kin.kinetic[0] + faces == pytest.approx(ke, rel=1e-12), f"kinetic energy, step {k}"
+        jac = np.zeros((3, m.nv))
+        p = np.zeros(3)
+        for body in range(1, m.nbody):
+            mujoco.mj_jacBodyCom(m, d, jac, None, body)
+            p += m.body_mass[body] * (jac @ d.qvel)
+        p_mine = kin.momentum[0] + np.array([sum(f.mass * d.qvel[f.dof] for f in built.faces), 0])
+        assert p_mine == pytest.approx(p[:2], rel=1e-12, abs=1e-9), f"momentum, step {k}"
+        assert np.allclose(kin.pos[0, 0], d.xipos[vs.body][:2], atol=1e-12)
+
+
+def test_timestep_rule_includes_the_contact() -> None:
+    sc = scenes.load("pole_32kph")
+    built = build(sc)
+    assert built.timestep * built.omega_max <= 0.1 + 1e-12
+    assert built.contact_timeconst == pytest.approx(1.0 / built.omega_max)
+    assert np.allclose(built.model.pair_solref[:, 0], built.contact_timeconst)
+    assert built.model.npair == 5, "four paths and the cabin against the pole"
+    with pytest.raises(ValueError, match=r"timestep = 0\.0001 s: breaks h \* omega_max <= 0\.1 .*"
+                                         r"use timestep <= "):
+        build(replace(sc, timestep=1e-4))
+
+
+def test_model_xml_runs_the_same_bit_for_bit() -> None:
+    built = build(scenes.load("oblique_low_overlap_56kph"))
+    again = mujoco.MjModel.from_xml_string(built.to_xml())
+    for field in ("body_pos", "body_quat", "body_mass", "body_ipos", "body_inertia", "jnt_axis",
+                  "jnt_range", "geom_size", "geom_pos", "pair_solref", "pair_solimp",
+                  "pair_friction", "actuator_biasprm", "actuator_forcerange", "site_pos",
+                  "tendon_springyield", "numeric_data", "key_qvel"):
+        assert np.array_equal(getattr(again, field), getattr(built.model, field)), field
+    out = []
+    for model in (built.model, again):
+        batch = mujoco.batch.Batch(model, nsim=1, nthread=1)
+        batch.reset(keyframe=[0])
+        out.append(batch.rollout(600, record=("qpos", "qvel"))["qpos"])
+    assert np.array_equal(out[0], out[1]), "model.xml reproduces the run"
+
+
+def test_result_round_trip_3d(tmp_path) -> None:
+    r = simulate(impact(DeformableBarrier(), duration=0.02))
+    back = Result.load(r.save(tmp_path / "r.parquet"))
+    assert back.scenario == r.scenario
+    assert set(back.channels) == set(r.channels)
+    for name, values in r.channels.items():
+        assert np.array_equal(back.channels[name], values), name
+
+
+def test_channels_of_a_3d_run() -> None:
+    r = simulate(impact(OffsetBarrier(0.4), duration=0.03))
+    for name in ("car/body/x", "car/body/y", "car/body/px", "car/body/py", "car/body/heading",
+                 "car/body/yaw", "car/body/yaw_rate", "car/body/a_x", "car/body/a_y",
+                 "car/body/v_x", "car/body/v_y", "car/body/delta_v_x", "car/cabin/x",
+                 "car/cabin/v", "car/cabin/a", "car/engine/x", "car/path0/crush",
+                 "car/path3/front_structure/force", "car/front_structure/force",
+                 "car/front_structure/absorbed", "car/beam2/force", "car/contact/force",
+                 "car/tyres/f_y", "energy/contact", "energy/tyres", "momentum/l_z"):
+        assert name in r.channels, name
+        assert np.isfinite(r[name]).all(), name
+    total = sum(r[f"car/path{i}/front_structure/force"] for i in range(4))
+    assert np.allclose(r["car/front_structure/force"], total)
+    assert np.array_equal(r["car/cabin/x"], r["car/body/x"]), "the body mass is the body"
+
+
+def test_energy_error_raises_naming_the_terms() -> None:
+    built = build(impact(Pole(offset=0.3), duration=0.03))
+    with pytest.raises(SimulationError, match=r"energy balance error .* contact .* tyres"):
+        run(built, energy_tolerance=0.0)
