@@ -1,4 +1,4 @@
-"""Command line: ``mjcrash run | demo | scenes | sweep``.
+"""Command line: ``mjcrash run | demo | replay | scenes | sweep``.
 
 ``mjcrash run SCENE --out DIR`` simulates a scene (a TOML file, or the name of a
 built-in scene) and writes ``summary.json`` (metrics, SI), ``channels.parquet`` (the
@@ -113,17 +113,58 @@ def write_run(scenario, out: Path):
     return result, m
 
 
+def _view(result, args: argparse.Namespace) -> None:
+    """Write/spawn/serve the rerun replay of a result as the flags ask."""
+    from . import replay
+
+    if args.save:
+        path = replay.write_rrd(result, args.save)
+        print(f"  replay: {path}  (open it with: rerun {path})")
+    if args.spawn:
+        replay.spawn(result)
+    if args.serve:
+        served = replay.serve(result, port=args.port)
+        print(f"  web viewer: {served.url}  (bound to 127.0.0.1; Ctrl-C stops it)")
+        try:
+            served.wait()
+        except KeyboardInterrupt:
+            pass
+        finally:
+            served.close()
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     scenario = _load(args.scene)
     result, m = write_run(scenario, Path(args.out))
     print(summary_text(result, m))
     print(f"  wrote {args.out}/summary.json, channels.parquet, model.xml")
+    _view(result, args)
     return 0
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
     args.scene = DEMO_SCENE
+    if args.save is None and not args.no_replay:
+        args.save = str(Path(args.out) / "replay.rrd")
     return _cmd_run(args)
+
+
+def _cmd_replay(args: argparse.Namespace) -> int:
+    from . import replay
+
+    result = replay.load_result_dir(args.result_dir)
+    if args.save is None and not (args.spawn or args.serve):
+        args.save = str(Path(args.result_dir) / "replay.rrd")
+    _view(result, args)
+    return 0
+
+
+def _viewer_flags(p: argparse.ArgumentParser, save_help: str) -> None:
+    p.add_argument("--save", metavar="FILE.rrd", help=save_help)
+    p.add_argument("--spawn", action="store_true", help="open the native rerun viewer")
+    p.add_argument("--serve", action="store_true",
+                   help="serve the web viewer on 127.0.0.1 (for headless machines)")
+    p.add_argument("--port", type=int, default=9090, help="web viewer port (default 9090)")
 
 
 def _cmd_scenes(args: argparse.Namespace) -> int:
@@ -206,11 +247,22 @@ def parser() -> argparse.ArgumentParser:
                                    "write summary.json, channels.parquet and model.xml to --out.")
     r.add_argument("scene", help="scene file (.toml) or built-in scene name (see `mjcrash scenes`)")
     r.add_argument("--out", default="out", help="output folder (default: out)")
+    _viewer_flags(r, "write the 3D replay (rerun recording) to FILE.rrd")
     r.set_defaults(func=_cmd_run)
     d = sub.add_parser("demo", help=f"run the default scene ({DEMO_SCENE})",
-                       description=f"Run the built-in default scene {DEMO_SCENE}.")
+                       description=f"Run the built-in default scene {DEMO_SCENE} and write "
+                                   "its replay to OUT/replay.rrd (open it with `rerun FILE`).")
     d.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
+    _viewer_flags(d, "write the replay here instead of OUT/replay.rrd")
+    d.add_argument("--no-replay", action="store_true", help="do not write the replay")
     d.set_defaults(func=_cmd_demo)
+    y = sub.add_parser("replay", help="replay a saved run in the rerun viewer",
+                       description="Replay the Result in RESULT_DIR (a `mjcrash run --out` "
+                                   "folder) without simulating again: by default write "
+                                   "RESULT_DIR/replay.rrd.")
+    y.add_argument("result_dir", help="folder holding channels.parquet")
+    _viewer_flags(y, "write the replay to FILE.rrd (default RESULT_DIR/replay.rrd)")
+    y.set_defaults(func=_cmd_replay)
     s = sub.add_parser("scenes", help="list the built-in scenes",
                        description="List the built-in scenes; --write copies their TOML files.")
     s.add_argument("--write", metavar="DIR", help="copy the scene files into DIR")

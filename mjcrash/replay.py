@@ -1584,6 +1584,7 @@ def write_rrd(result: Result, path: str | os.PathLike[str], *,
             rec.disconnect()
         if tmp.stat().st_size == 0:
             raise ReplayError(f"{path}: rerun wrote nothing; the old file is left as it was")
+        os.chmod(tmp, 0o644)  # mkstemp makes 0600; a recording is an ordinary file
         os.replace(tmp, path)
     finally:
         if tmp.exists():

@@ -97,6 +97,7 @@ class Result:
         os.close(fd)
         try:
             pq.write_table(self.table(), tmp)
+            os.chmod(tmp, 0o644)  # mkstemp makes 0600; a result is an ordinary file
             os.replace(tmp, path)
         finally:
             if os.path.exists(tmp):

@@ -408,6 +408,7 @@ def _write_part(folder: Path, rows: Sequence[Mapping[str, Any]]) -> Path:
     os.close(fd)
     try:
         pq.write_table(table, tmp)
+        os.chmod(tmp, 0o644)  # mkstemp makes 0600
         os.replace(tmp, folder / name)
     finally:
         if os.path.exists(tmp):

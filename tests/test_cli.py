@@ -57,3 +57,25 @@ def test_help(args) -> None:
 def test_demo(tmp_path, capsys) -> None:
     assert cli.main(["demo", "--out", str(tmp_path / "demo")]) == 0
     assert "Mid-size car, 56 km/h" in capsys.readouterr().out
+
+
+def test_demo_writes_a_replay_and_replay_rereads_the_result(tmp_path, capsys) -> None:
+    out = tmp_path / "demo"
+    assert cli.main(["demo", "--out", str(out)]) == 0
+    assert (out / "replay.rrd").stat().st_size > 100_000
+    assert cli.main(["replay", str(out), "--save", str(tmp_path / "again.rrd")]) == 0
+    assert (tmp_path / "again.rrd").stat().st_size > 100_000
+    assert cli.main(["replay", str(tmp_path / "missing")]) == 2
+    assert "no such result folder" in capsys.readouterr().err
+
+
+def test_sweep_command(tmp_path, capsys) -> None:
+    out = tmp_path / "sw"
+    assert cli.main(["sweep", "sedan_barrier_14mph", "--vary", "speed=10:20:5", "--out", str(out),
+                     "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "3 cases run (0 skipped, 0 failed)" in text
+    assert (out / "sedan.peak_deceleration.png").is_file()
+    assert cli.main(["sweep", "sedan_barrier_14mph", "--vary", "sped=10", "--out",
+                     str(tmp_path / "x"), "--quiet"]) == 2
+    assert "did you mean 'speed'" in capsys.readouterr().err

@@ -253,7 +253,8 @@ def test_masses_and_elements_follow_the_result(demo):
     _t, strips = temporal(path, "/world/vehicles/car/elements/crash_box", "LineStrips3D:strips")
     ends = u_body[:, None] + np.array([[row[0][0][0], row[0][-1][0]] for row in strips])
     np.testing.assert_allclose(ends[:, 0], 0.0, atol=1e-9)  # the barrier face
-    np.testing.assert_allclose(ends[:, 1], -0.05 + result["car/bumper/x"][idx], atol=1e-6)
+    bumper_x = car.mass("bumper").x
+    np.testing.assert_allclose(ends[:, 1], -bumper_x + result["car/bumper/x"][idx], atol=1e-6)
     _t, colors = temporal(path, "/world/vehicles/car/elements/crash_box", "LineStrips3D:colors")
     assert len({row[0] for row in colors}) > 5  # coloured by force
 
