@@ -67,14 +67,6 @@ CONTACT_IMPEDANCE = 0.995
 CONTACT_DAMPRATIO = 1.0
 #: m/s, sliding speed below which the tyre friction force is proportional to it
 TYRE_SLIP = 0.1
-#: z band (m) of the load paths' boxes: the bumper height
-PATH_Z = (0.25, 0.75)
-#: m, clearance on each side of a path box (neighbours never touch edge to edge)
-PATH_GAP = 0.001
-#: m, bottom of the cabin's collision box
-CABIN_Z0 = 0.2
-#: m, height of the deformable barrier face's lower edge above the ground
-FACE_Z0 = 0.2
 
 
 @dataclass(frozen=True)
@@ -255,30 +247,25 @@ class _Builder:
         if not isinstance(sc, BarrierImpact3D):
             return
         b = sc.barrier
-        for name, kind, (cx, cy), yaw, size in self.lay.shapes:
+        for name, kind, (cx, cy, cz), yaw, size in self.lay.shapes:
             template, body = {
                 "wall": ("wall.xml", "wall"), "barrier": ("offset_barrier.xml", "barrier"),
                 "pole": ("pole.xml", "pole"), "block": ("deformable_barrier.xml", "block"),
             }[name]
             bs = _attach(self.spec, template, body)
             g = self.spec.geom(f"barrier/{body}")
-            if kind == "box":
-                bs.pos = [cx, cy, 0.0]
-                bs.quat = _quat(yaw)
-                g.pos = [0.0, 0.0, size[2]]
-                g.size = list(size)
-            else:
-                bs.pos = [cx, cy, 0.0]
-                g.pos = [0.0, 0.0, size[1]]
-                g.size = [size[0], size[1], 0.0]
+            bs.pos = [cx, cy, 0.0]
+            bs.quat = _quat(yaw)
+            g.pos = [0.0, 0.0, cz]
+            g.size = list(size) if kind == "box" else [size[0], size[1], 0.0]
             self.partner_geoms.append(f"barrier/{body}")
         if isinstance(b, DeformableBarrier):
             law_mass = b.mass / b.segments
-            for j, (name, _kind, (cx, cy), _yaw, size) in enumerate(self.lay.faces):
+            for j, (name, _kind, (cx, cy, cz), _yaw, size) in enumerate(self.lay.faces):
                 src = templates.spec("deformable_barrier.xml")
                 self.spec.worldbody.add_frame().attach_body(src.body("face"), "barrier/", str(j))
                 body = self.spec.body(f"barrier/face{j}")
-                body.pos = [cx, cy, FACE_Z0 + size[2]]
+                body.pos = [cx, cy, cz]
                 body.explicitinertial = True
                 body.mass = law_mass
                 body.ipos = [0.0, 0.0, 0.0]
@@ -312,11 +299,9 @@ class _Builder:
                        axis=[r[1, 0], r[1, 1], 0.0])
         root.add_joint(name=f"{name}/yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0.0, 0.0, 1.0])
         # cabin collision box: from the rear to the crush zone
-        cabin_len = v.length - depth
+        cabin = veh.cabin_box()
         root.add_geom(name=f"{name}/body", type=mujoco.mjtGeom.mjGEOM_BOX,
-                      size=[0.5 * cabin_len, 0.5 * v.width, 0.5 * (v.height - CABIN_Z0)],
-                      pos=[a - depth - 0.5 * cabin_len, 0.0, 0.5 * (v.height + CABIN_Z0)],
-                      material="mass", group=0)
+                      size=list(cabin.half), pos=list(cabin.centre), material="mass", group=0)
         # riders
         riders = []
         moment = np.zeros(2)
@@ -342,9 +327,9 @@ class _Builder:
         # load paths
         paths = []
         mp = veh.path_mass_each
-        zc = 0.5 * (PATH_Z[0] + PATH_Z[1])
-        zh = 0.5 * (PATH_Z[1] - PATH_Z[0])
         for i, (y, w, share) in enumerate(zip(veh.path_y, veh.path_width, veh.shares)):
+            box = veh.path_box(i)
+            zc, zh = box.centre[2], box.half[2]
             body = root.add_body(name=f"{name}/path{i}", pos=[a, y, zc])
             body.explicitinertial = True
             body.mass = mp
@@ -355,7 +340,7 @@ class _Builder:
             body.add_joint(name=f"{name}/path{i}", type=mujoco.mjtJoint.mjJNT_SLIDE,
                            axis=[1.0, 0.0, 0.0], range=[-v.length, 0.0])
             body.add_geom(name=f"{name}/path{i}", type=mujoco.mjtGeom.mjGEOM_BOX,
-                          size=[0.5 * depth, 0.5 * w - PATH_GAP, zh], pos=[-0.5 * depth, 0.0, 0.0],
+                          size=list(box.half), pos=[box.centre[0] - a, 0.0, 0.0],
                           material="interface", group=0)
             paths.append(dict(index=i, y=y, width=w, share=share, mass=mp, front=a, depth=depth,
                               izz=inertia[2]))

@@ -39,7 +39,7 @@ from .model import (
 )
 
 __all__ = [
-    "BARRIER_TYPES", "SCENARIO_TYPES_3D", "AnyBarrier", "BarrierImpact3D", "BumperBeam",
+    "BARRIER_TYPES", "SCENARIO_TYPES_3D", "AnyBarrier", "BarrierImpact3D", "Box", "BumperBeam",
     "DeformableBarrier", "Layout", "OffsetBarrier", "Pole", "PoleMissWarning", "RigidWall",
     "Side", "Vehicle3D", "VehicleImpact3D", "VehiclePose", "layout", "scaled_element",
     "yaw_inertia_of_box",
@@ -51,6 +51,22 @@ G0 = 9.80665
 EDGE_TOL = 1e-6
 #: names a 3D vehicle reserves for its channels (besides path<i> and beam<i>)
 RESERVED = ("body", "tyres", "contact")
+#: m, z band of the load paths' boxes (the bumper height)
+PATH_Z = (0.25, 0.75)
+#: m, clearance on each side of a path's box (neighbours never touch edge to edge)
+PATH_GAP = 0.001
+#: m, bottom of the cabin's collision box
+CABIN_Z0 = 0.2
+#: m, lower edge of the deformable barrier's face above the ground
+FACE_Z0 = 0.2
+
+
+@dataclass(frozen=True)
+class Box:
+    """A box: centre (x, y, z) and half extents (m), in its frame (body or world)."""
+
+    centre: tuple[float, float, float]
+    half: tuple[float, float, float]
 
 
 class PoleMissWarning(UserWarning):
@@ -383,6 +399,24 @@ class Vehicle3D:
             rear = f"path{i}" if e.rear == BARRIER else e.rear
             out.append(replace(c, front=front, rear=rear))
         return tuple(out)
+
+    def cabin_box(self) -> Box:
+        """The cabin's collision box in the body frame (origin: centre of mass): from the
+        rear to the crush zone."""
+        v = self.v
+        length = v.length - self.crush_depth
+        return Box((self.cg_front - self.crush_depth - 0.5 * length, 0.0,
+                    0.5 * (v.height + CABIN_Z0)),
+                   (0.5 * length, 0.5 * v.width, 0.5 * (v.height - CABIN_Z0)))
+
+    def path_box(self, i: int) -> Box:
+        """Path ``i``'s box in the body frame, undeformed: the crush zone's depth behind
+        the front face, the path's width less PATH_GAP a side. A path crushed by c (its
+        ``<veh>/path<i>/crush`` channel) has moved back by c along the body's x."""
+        depth = self.crush_depth
+        return Box((self.cg_front - 0.5 * depth, self.path_y[i], 0.5 * (PATH_Z[0] + PATH_Z[1])),
+                   (0.5 * depth, 0.5 * self.path_width[i] - PATH_GAP,
+                    0.5 * (PATH_Z[1] - PATH_Z[0])))
 
     def outline(self) -> tuple[tuple[float, float], ...]:
         """The footprint rectangle in the vehicle frame (m), counterclockwise."""
@@ -769,14 +803,15 @@ class Layout:
     """The initial geometry of a 3D scenario (world frame, m, rad).
 
     vehicles: their poses. shapes: the partner's rigid shapes as
-    (name, kind, centre (x, y), yaw, size) with kind "box" (size = half extents
-    (x, y, z)) or "cylinder" (size = (radius, half height)); faces: the deformable
-    barrier's strips at rest, same form (boxes that slide along +x as they crush).
+    (name, kind, centre (x, y, z), yaw, size) with kind "box" (size = half extents
+    (x, y, z)) or "cylinder" (vertical; size = (radius, half height)); faces: the
+    deformable barrier's strips at rest, same form (boxes that slide along +x by their
+    crush, the ``barrier/face<j>/deflection`` channel).
     """
 
     vehicles: tuple[VehiclePose, ...]
-    shapes: tuple[tuple[str, str, tuple[float, float], float, tuple[float, ...]], ...]
-    faces: tuple[tuple[str, str, tuple[float, float], float, tuple[float, ...]], ...] = ()
+    shapes: tuple[tuple[str, str, tuple[float, float, float], float, tuple[float, ...]], ...]
+    faces: tuple[tuple[str, str, tuple[float, float, float], float, tuple[float, ...]], ...] = ()
 
 
 #: m, how far rigid barrier blocks reach beyond the vehicle's side
@@ -814,22 +849,23 @@ def layout(sc: Scenario) -> Layout:
         cx = 0.0 + 0.5 * t * math.cos(th)
         cy = corner_y + 0.5 * t * math.sin(th)
         half_w = reach + 0.5 * w / max(math.cos(th), 0.2)
-        return Layout((pose,), (("wall", "box", (cx, cy), th, (0.5 * t, half_w, hh)),))
+        return Layout((pose,), (("wall", "box", (cx, cy, hh), th, (0.5 * t, half_w, hh)),))
     if isinstance(b, OffsetBarrier):
         s = 1.0 if b.side == "left" else -1.0
         inner = s * (0.5 * w - b.overlap * w)
         half = 0.5 * (b.overlap * w + BARRIER_MARGIN)
-        return Layout((pose,), (("barrier", "box", (0.5 * t, inner + s * half), 0.0,
+        return Layout((pose,), (("barrier", "box", (0.5 * t, inner + s * half, hh), 0.0,
                                  (0.5 * t, half, hh)),))
     if isinstance(b, DeformableBarrier):
         s = 1.0 if b.side == "left" else -1.0
         inner = s * (0.5 * w - b.overlap * w)
         seg = b.width / b.segments
         faces = tuple(
-            (f"face{j}", "box", (0.5 * b.depth, inner + s * (j + 0.5) * seg), 0.0,
+            (f"face{j}", "box", (0.5 * b.depth, inner + s * (j + 0.5) * seg,
+                                 FACE_Z0 + 0.5 * b.height), 0.0,
              (0.5 * b.depth, 0.5 * seg, 0.5 * b.height))
             for j in range(b.segments))
-        block = ("block", "box", (b.depth + 0.5 * t, inner + s * 0.5 * b.width), 0.0,
+        block = ("block", "box", (b.depth + 0.5 * t, inner + s * 0.5 * b.width, hh), 0.0,
                  (0.5 * t, 0.5 * b.width, hh))
         return Layout((pose,), (block,), faces)
     if isinstance(b, Pole):
@@ -841,5 +877,5 @@ def layout(sc: Scenario) -> Layout:
             cx = math.sqrt(r * r - side_gap * side_gap)
         else:
             cx = r  # misses: beside the vehicle's path, level with its front
-        return Layout((pose,), (("pole", "cylinder", (cx, b.offset), 0.0, (r, 1.5)),))
+        return Layout((pose,), (("pole", "cylinder", (cx, b.offset, 1.5), 0.0, (r, 1.5)),))
     raise AssertionError(b)  # pragma: no cover

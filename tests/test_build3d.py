@@ -131,3 +131,19 @@ def test_tyre_actuators(braked: bool, mu: float, count: int) -> None:
 def test_build3d_refuses_1d_scenarios() -> None:
     with pytest.raises(ValueError, match="not a 3D scenario"):
         build3d(scenes.load("frontal_56kph"))
+
+
+def test_boxes_of_the_model_are_the_vehicles_boxes() -> None:
+    """Vehicle3D.cabin_box/path_box (what pictures draw) are the model's collision boxes."""
+    built = build(BarrierImpact3D(vehicle=CAR, speed=10.0))
+    m = built.model
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    vs = built.vehicles[0]
+    origin = np.array([vs.x0, vs.y0, 0.0])
+    for name, box in [("car/body", CAR.cabin_box())] + [
+            (f"car/path{i}", CAR.path_box(i)) for i in range(CAR.paths)]:
+        g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, name)
+        assert np.allclose(m.geom_size[g], box.half, atol=1e-12), name
+        assert np.allclose(d.geom_xpos[g] - origin, box.centre, atol=1e-12), name
+    assert CAR.path_box(0).half[1] == pytest.approx(0.5 * 0.46 - 0.001), "1 mm clearance a side"
