@@ -55,7 +55,7 @@ from .build import (
 from .model import AnyElement, Belt, Scenario
 from .native import ensure_plugin_loaded
 from .planar import (
-    BARRIER_THICKNESS, BarrierImpact3D, DeformableBarrier, Layout, OffsetBarrier, Pole, RigidWall, Vehicle3D,
+    BARRIER_THICKNESS, FACE_Z0, BarrierImpact3D, DeformableBarrier, Layout, OffsetBarrier, Pole, RigidWall, Vehicle3D,
     VehicleImpact3D, layout,
 )
 
@@ -247,7 +247,7 @@ class _Builder:
         if not isinstance(sc, BarrierImpact3D):
             return
         b = sc.barrier
-        for name, kind, (cx, cy, cz), yaw, size in self.lay.shapes:
+        for name, kind, (cx, cy), yaw, size in self.lay.shapes:
             template, body = {
                 "wall": ("wall.xml", "wall"), "barrier": ("offset_barrier.xml", "barrier"),
                 "pole": ("pole.xml", "pole"), "block": ("deformable_barrier.xml", "block"),
@@ -256,16 +256,16 @@ class _Builder:
             g = self.spec.geom(f"barrier/{body}")
             bs.pos = [cx, cy, 0.0]
             bs.quat = _quat(yaw)
-            g.pos = [0.0, 0.0, cz]
+            g.pos = [0.0, 0.0, size[2] if kind == "box" else size[1]]  # on the ground
             g.size = list(size) if kind == "box" else [size[0], size[1], 0.0]
             self.partner_geoms.append(f"barrier/{body}")
         if isinstance(b, DeformableBarrier):
             law_mass = b.mass / b.segments
-            for j, (name, _kind, (cx, cy, cz), _yaw, size) in enumerate(self.lay.faces):
+            for j, (name, _kind, (cx, cy), _yaw, size) in enumerate(self.lay.faces):
                 src = templates.spec("deformable_barrier.xml")
                 self.spec.worldbody.add_frame().attach_body(src.body("face"), "barrier/", str(j))
                 body = self.spec.body(f"barrier/face{j}")
-                body.pos = [cx, cy, cz]
+                body.pos = [cx, cy, FACE_Z0 + size[2]]
                 body.explicitinertial = True
                 body.mass = law_mass
                 body.ipos = [0.0, 0.0, 0.0]

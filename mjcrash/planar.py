@@ -803,15 +803,16 @@ class Layout:
     """The initial geometry of a 3D scenario (world frame, m, rad).
 
     vehicles: their poses. shapes: the partner's rigid shapes as
-    (name, kind, centre (x, y, z), yaw, size) with kind "box" (size = half extents
-    (x, y, z)) or "cylinder" (vertical; size = (radius, half height)); faces: the
-    deformable barrier's strips at rest, same form (boxes that slide along +x by their
-    crush, the ``barrier/face<j>/deflection`` channel).
+    (name, kind, centre (x, y), yaw, size) with kind "box" (size = half extents
+    (x, y, z)) or "cylinder" (vertical; size = (radius, half height)), both standing on
+    the ground (centre height: the half height); faces: the deformable barrier's strips
+    at rest, same form, their lower edge FACE_Z0 above the ground (boxes that slide
+    along +x by their crush, the ``barrier/face<j>/deflection`` channel).
     """
 
     vehicles: tuple[VehiclePose, ...]
-    shapes: tuple[tuple[str, str, tuple[float, float, float], float, tuple[float, ...]], ...]
-    faces: tuple[tuple[str, str, tuple[float, float, float], float, tuple[float, ...]], ...] = ()
+    shapes: tuple[tuple[str, str, tuple[float, float], float, tuple[float, ...]], ...]
+    faces: tuple[tuple[str, str, tuple[float, float], float, tuple[float, ...]], ...] = ()
 
 
 #: m, how far rigid barrier blocks reach beyond the vehicle's side
@@ -849,23 +850,22 @@ def layout(sc: Scenario) -> Layout:
         cx = 0.0 + 0.5 * t * math.cos(th)
         cy = corner_y + 0.5 * t * math.sin(th)
         half_w = reach + 0.5 * w / max(math.cos(th), 0.2)
-        return Layout((pose,), (("wall", "box", (cx, cy, hh), th, (0.5 * t, half_w, hh)),))
+        return Layout((pose,), (("wall", "box", (cx, cy), th, (0.5 * t, half_w, hh)),))
     if isinstance(b, OffsetBarrier):
         s = 1.0 if b.side == "left" else -1.0
         inner = s * (0.5 * w - b.overlap * w)
         half = 0.5 * (b.overlap * w + BARRIER_MARGIN)
-        return Layout((pose,), (("barrier", "box", (0.5 * t, inner + s * half, hh), 0.0,
+        return Layout((pose,), (("barrier", "box", (0.5 * t, inner + s * half), 0.0,
                                  (0.5 * t, half, hh)),))
     if isinstance(b, DeformableBarrier):
         s = 1.0 if b.side == "left" else -1.0
         inner = s * (0.5 * w - b.overlap * w)
         seg = b.width / b.segments
         faces = tuple(
-            (f"face{j}", "box", (0.5 * b.depth, inner + s * (j + 0.5) * seg,
-                                 FACE_Z0 + 0.5 * b.height), 0.0,
+            (f"face{j}", "box", (0.5 * b.depth, inner + s * (j + 0.5) * seg), 0.0,
              (0.5 * b.depth, 0.5 * seg, 0.5 * b.height))
             for j in range(b.segments))
-        block = ("block", "box", (b.depth + 0.5 * t, inner + s * 0.5 * b.width, hh), 0.0,
+        block = ("block", "box", (b.depth + 0.5 * t, inner + s * 0.5 * b.width), 0.0,
                  (0.5 * t, 0.5 * b.width, hh))
         return Layout((pose,), (block,), faces)
     if isinstance(b, Pole):
@@ -877,5 +877,5 @@ def layout(sc: Scenario) -> Layout:
             cx = math.sqrt(r * r - side_gap * side_gap)
         else:
             cx = r  # misses: beside the vehicle's path, level with its front
-        return Layout((pose,), (("pole", "cylinder", (cx, b.offset, 1.5), 0.0, (r, 1.5)),))
+        return Layout((pose,), (("pole", "cylinder", (cx, b.offset), 0.0, (r, 1.5)),))
     raise AssertionError(b)  # pragma: no cover

@@ -141,23 +141,23 @@ def test_barrier_layouts_touch_the_vehicle_at_t0() -> None:
     wall = layout(BarrierImpact3D(vehicle=v, speed=10.0))
     (pose,) = wall.vehicles
     assert (pose.x, pose.heading, pose.vx) == (pytest.approx(-a), 0.0, 10.0)
-    name, kind, (cx, _cy, _cz), yaw, size = wall.shapes[0]
+    name, kind, (cx, _cy), yaw, size = wall.shapes[0]
     assert kind == "box" and cx - size[0] == pytest.approx(0.0), "wall face at the front"
     oblique = layout(BarrierImpact3D(vehicle=v, speed=10.0, barrier=RigidWall(angle=0.5)))
-    _, _, (cx, cy, _), yaw, size = oblique.shapes[0]
+    _, _, (cx, cy), yaw, size = oblique.shapes[0]
     # the left front corner (0, +0.9) lies on the wall's face
     d = (math.cos(yaw), math.sin(yaw))
     face = (cx - size[0] * d[0], cy - size[0] * d[1])
     assert (0.0 - face[0]) * d[0] + (0.9 - face[1]) * d[1] == pytest.approx(0.0, abs=1e-12)
     assert (0.0 - face[0]) * d[0] + (-0.9 - face[1]) * d[1] < 0, "the right corner is clear"
     off = layout(BarrierImpact3D(vehicle=v, speed=10.0, barrier=OffsetBarrier(0.25, "right")))
-    _, _, (cx, cy, _), _, size = off.shapes[0]
+    _, _, (cx, cy), _, size = off.shapes[0]
     assert cy + size[1] == pytest.approx(-0.9 + 0.25 * 1.8), "inner edge at the overlap line"
     odb = layout(BarrierImpact3D(vehicle=v, speed=10.0, barrier=DeformableBarrier()))
     assert len(odb.faces) == 4 and odb.faces[0][2][0] - odb.faces[0][4][0] == pytest.approx(0.0)
     assert odb.faces[0][2][1] - odb.faces[0][4][1] == pytest.approx(0.9 - 0.4 * 1.8)
     pole = layout(BarrierImpact3D(vehicle=v, speed=10.0, barrier=Pole(diameter=0.3, offset=1.0)))
-    _, kind, (cx, cy, _), _, (r, _h) = pole.shapes[0]
+    _, kind, (cx, cy), _, (r, _h) = pole.shapes[0]
     assert math.hypot(cx - 0.0, cy - 0.9) == pytest.approx(r), "grazing pole touches the corner"
 
 
