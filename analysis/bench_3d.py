@@ -35,8 +35,8 @@ import platform
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import mujoco
 import mujoco.batch

@@ -49,14 +49,29 @@ import scipy.linalg
 
 from . import laws, templates
 from .build import (
-    FAR, H_OMEGA_MAX, KEYFRAME, ElementSlot, _add_plugin_actuator, _block_size, _box_inertia,
-    _deadband, _is_plugin, _num, _tendon_law, exact_xml,
+    H_OMEGA_MAX,
+    KEYFRAME,
+    ElementSlot,
+    _add_plugin_actuator,
+    _block_size,
+    _box_inertia,
+    _deadband,
+    _is_plugin,
+    _num,
+    _tendon_law,
+    exact_xml,
 )
 from .model import AnyElement, Belt, Scenario
 from .native import ensure_plugin_loaded
 from .planar import (
-    BARRIER_THICKNESS, FACE_Z0, BarrierImpact3D, DeformableBarrier, Layout, OffsetBarrier, Pole, RigidWall, Vehicle3D,
-    VehicleImpact3D, layout,
+    BARRIER_THICKNESS,
+    FACE_Z0,
+    BarrierImpact3D,
+    DeformableBarrier,
+    Layout,
+    Vehicle3D,
+    VehicleImpact3D,
+    layout,
 )
 
 __all__ = ["BuiltModel3D", "ElementSlot3D", "FaceSlot", "PathSlot", "RiderSlot", "TyreSlot",
@@ -641,7 +656,7 @@ def exact_xml3d(xml: str, model: mujoco.MjModel) -> str:
     joint axes and limits, geom sizes and poses, sites, contact pairs, tendon yield,
     general actuators (tyres)."""
     root = ET.fromstring(exact_xml(xml, model))
-    ids = lambda obj: {mujoco.mj_id2name(model, obj, i): i  # noqa: E731
+    ids = lambda obj: {mujoco.mj_id2name(model, obj, i): i
                        for i in range(_count(model, obj))}
     bodies = ids(mujoco.mjtObj.mjOBJ_BODY)
     for el in root.iter("body"):

@@ -34,8 +34,23 @@ from dataclasses import dataclass, replace
 from typing import ClassVar, Literal, Union
 
 from .model import (
-    BARRIER, SLED, AnyElement, Belt, Crush, Damper, Kelvin, Maxwell, Scenario, Spring,
-    StandardSolid, Vehicle, _fail, _finite, _name, _nonnegative, _positive,
+    BARRIER,
+    SLED,
+    AnyElement,
+    Belt,
+    Crush,
+    Damper,
+    Kelvin,
+    Maxwell,
+    Scenario,
+    Spring,
+    StandardSolid,
+    Vehicle,
+    _fail,
+    _finite,
+    _name,
+    _nonnegative,
+    _positive,
 )
 
 __all__ = [
@@ -727,7 +742,7 @@ class VehicleImpact3D(Scenario):
         assert x is not None
         return (x, self.offset)
 
-    def swapped(self) -> "VehicleImpact3D":
+    def swapped(self) -> VehicleImpact3D:
         """The same event with the vehicles' roles swapped (b becomes a)."""
         x, y = self.b_position()
         c, s = math.cos(self.heading), math.sin(self.heading)

@@ -50,8 +50,13 @@ import numpy as np
 from .build3d import BuiltModel3D, ElementSlot3D, VehicleSlot
 from .result import Result
 from .simulate import (
-    ENERGY_TOLERANCE, TIME, SimulationError, _trapezoid_cumulative, element_elastic,
-    element_force, nsteps,
+    ENERGY_TOLERANCE,
+    TIME,
+    SimulationError,
+    _trapezoid_cumulative,
+    element_elastic,
+    element_force,
+    nsteps,
 )
 
 __all__ = ["Steps3D", "record3d", "run3d", "vehicle_kinematics"]
@@ -204,7 +209,7 @@ def run3d(built: BuiltModel3D, *, energy_tolerance: float = ENERGY_TOLERANCE) ->
             f"{steps.warnings.tolist()} near t = {bad * h:.6g} s with timestep {h:.3g} s); "
             f"reduce the timestep or check the stiffness and mass values (omega_max = "
             f"{built.omega_max:.4g} rad/s)")
-    qpos, qacc = steps.qpos, steps.qacc
+    qpos = steps.qpos
     vbar = 0.5 * (steps.qvel[:-1] + steps.qvel[1:])
     sample = np.arange(0, nstep + 1, stride)
     time = sample * h

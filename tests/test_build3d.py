@@ -14,7 +14,13 @@ from mjcrash import scenes
 from mjcrash.build import build
 from mjcrash.build3d import TYRE_SLIP, BuiltModel3D, build3d
 from mjcrash.planar import (
-    BarrierImpact3D, DeformableBarrier, OffsetBarrier, Pole, RigidWall, Vehicle3D, VehicleImpact3D,
+    BarrierImpact3D,
+    DeformableBarrier,
+    OffsetBarrier,
+    Pole,
+    RigidWall,
+    Vehicle3D,
+    VehicleImpact3D,
 )
 
 CAR = scenes.load("wall_3d_56kph").vehicle

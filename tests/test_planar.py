@@ -11,8 +11,19 @@ import pytest
 
 from mjcrash.model import Belt, Crush, Kelvin, Mass, Spring, StandardSolid, Vehicle
 from mjcrash.planar import (
-    BarrierImpact3D, BumperBeam, DeformableBarrier, OffsetBarrier, Pole, PoleMissWarning,
-    RigidWall, Vehicle3D, VehicleImpact3D, _overlap, layout, scaled_element, yaw_inertia_of_box,
+    BarrierImpact3D,
+    BumperBeam,
+    DeformableBarrier,
+    OffsetBarrier,
+    Pole,
+    PoleMissWarning,
+    RigidWall,
+    Vehicle3D,
+    VehicleImpact3D,
+    _overlap,
+    layout,
+    scaled_element,
+    yaw_inertia_of_box,
 )
 
 LOAD = ((0.0, 0.0), (0.1, 1e5), (0.4, 2e5))

@@ -6,15 +6,23 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import tomllib
 from pathlib import Path
 
 import pytest
+import tomllib
 
 from mjcrash import scenefile, scenes
 from mjcrash.planar import (
-    BARRIER_TYPES, SCENARIO_TYPES_3D, BarrierImpact3D, BumperBeam, DeformableBarrier,
-    OffsetBarrier, Pole, RigidWall, Vehicle3D, VehicleImpact3D,
+    BARRIER_TYPES,
+    SCENARIO_TYPES_3D,
+    BarrierImpact3D,
+    BumperBeam,
+    DeformableBarrier,
+    OffsetBarrier,
+    Pole,
+    RigidWall,
+    Vehicle3D,
+    VehicleImpact3D,
 )
 
 BASE = scenes.load("frontal_56kph").vehicle

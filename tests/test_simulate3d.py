@@ -18,7 +18,13 @@ from mjcrash.build3d import BuiltModel3D
 from mjcrash.metrics import metrics
 from mjcrash.metrics3d import Metrics3D
 from mjcrash.planar import (
-    BarrierImpact3D, DeformableBarrier, OffsetBarrier, Pole, PoleMissWarning, RigidWall, Vehicle3D,
+    BarrierImpact3D,
+    DeformableBarrier,
+    OffsetBarrier,
+    Pole,
+    PoleMissWarning,
+    RigidWall,
+    Vehicle3D,
 )
 from mjcrash.result import Result
 from mjcrash.simulate import SimulationError, run, simulate
@@ -80,7 +86,7 @@ def test_mirrored_overlaps_give_mirrored_yaw(left, right, tol: float) -> None:
     rr = simulate(impact(right, speed=56 / 3.6, duration=0.12))
     yaw_l, yaw_r = rl["car/body/yaw"], rr["car/body/yaw"]
     assert abs(yaw_l[-1]) > 0.05, "an offset impact yaws the car"
-    mirrored = lambda a, b: np.abs(a - b).max() <= tol * np.abs(a).max() + 1e-9  # noqa: E731
+    mirrored = lambda a, b: np.abs(a - b).max() <= tol * np.abs(a).max() + 1e-9
     assert mirrored(yaw_l, -yaw_r), "yaw mirrored"
     assert mirrored(rl["car/body/y"], -rr["car/body/y"]), "lateral motion mirrored"
     assert mirrored(rl["car/body/x"], rr["car/body/x"])
@@ -96,7 +102,7 @@ def test_centred_pole_gives_zero_yaw_and_a_narrower_deeper_crush_than_the_wall()
     # (zero but for MuJoCo's box-cylinder collision, which is not bit-symmetric)
     assert abs(pole.yaw_end) < 1e-5 and abs(pole.peak_yaw_rate) < 1e-3, "centred: no yaw"
     assert max(pole.crush_profile) > 1.3 * max(wall.crush_profile), "deeper"
-    wide = lambda prof: sum(c > 0.5 * max(prof) for c in prof)  # noqa: E731
+    wide = lambda prof: sum(c > 0.5 * max(prof) for c in prof)
     assert wide(pole.crush_profile) == 2 and wide(wall.crush_profile) == 4, "narrower"
     assert pole.crush_profile[0] < 0.2 * pole.crush_profile[1], "the rails beside the pole"
     assert pole.crush_profile[0] > 0.0, "... are loaded through the bumper beam"
@@ -148,7 +154,7 @@ def test_tyres_take_momentum_by_their_forces() -> None:
         fx += np.cos(psi) * tx - np.sin(psi) * ty
         fy += np.sin(psi) * tx + np.cos(psi) * ty
     dt = np.diff(r.time)
-    cum = lambda f: np.concatenate([[0.0], np.cumsum(0.5 * dt * (f[1:] + f[:-1]))])  # noqa: E731
+    cum = lambda f: np.concatenate([[0.0], np.cumsum(0.5 * dt * (f[1:] + f[:-1]))])
     impulse = np.stack([cum(fx), cum(fy)], axis=1)
     drift = np.stack([r["momentum/p_x"] - r["momentum/p_x"][0],
                       r["momentum/p_y"] - r["momentum/p_y"][0]], axis=1)
