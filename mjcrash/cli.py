@@ -65,6 +65,18 @@ def summary_text(result, m) -> str:
             "    separation " + (_fmt(v.separation_time, 1e-3, 'ms') if v.separation_time
                                  is not None else "not reached (still in contact at the end)"),
         ]
+        if hasattr(v, "yaw_end"):  # 3D: planar motion and the crush across the front
+            lines += [
+                f"    delta-V along {_fmt(v.delta_v_x, 1 / 3.6, 'km/h')}, across "
+                f"{_fmt(v.delta_v_y, 1 / 3.6, 'km/h')}, PDOF {math.degrees(v.pdof):.1f} deg",
+                f"    yaw at the end {math.degrees(v.yaw_end):.1f} deg, peak yaw rate "
+                f"{math.degrees(v.peak_yaw_rate):.0f} deg/s at {_fmt(v.peak_yaw_rate_time, 1e-3, 'ms')}",
+                "    crush profile (right to left) "
+                + ", ".join(f"{c * 1e3:.0f}" for c in v.crush_profile) + " mm; residual "
+                + ", ".join(f"{c * 1e3:.0f}" for c in v.residual_crush_profile) + " mm",
+                f"    end: x {v.final_x:.2f} m, y {v.final_y:.2f} m, heading "
+                f"{math.degrees(v.final_heading):.1f} deg",
+            ]
         top = sorted(v.absorbed_energy.items(), key=lambda kv: -abs(kv[1]))
         lines.append("    absorbed " + ", ".join(f"{k} {_fmt(e, 1e3, 'kJ', 2)}" for k, e in top))
     if m.mutual_crush is not None:
