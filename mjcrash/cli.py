@@ -1,4 +1,4 @@
-"""Command line: ``mjcrash run | demo | replay | scenes | sweep``.
+"""Command line: ``mjcrash run | demo | replay | scenes | sweep | fit | validate``.
 
 ``mjcrash run SCENE --out DIR`` simulates a scene (a TOML file, or the name of a
 built-in scene) and writes ``summary.json`` (metrics, SI), ``channels.parquet`` (the
@@ -245,6 +245,23 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0 if summary.failed == 0 else 1
 
 
+def _cmd_fit(args: argparse.Namespace) -> int:
+    from .calibrate import fit_command
+
+    text = fit_command(args.test_dir, args.out, method=args.method, channels=args.channels,
+                       points=args.points, cfc=args.cfc, duration=args.duration / 1e3,
+                       occupant=args.occupant, two_mass=args.two_mass, front=args.front,
+                       m1=args.m1, start=args.start, max_nfev=args.max_nfev)
+    print(text)
+    return 0
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from .validation import validate_command
+
+    return int(validate_command(args.report))
+
+
 def _default_metrics(table) -> list[str]:
     names = table.column_names
     return [n for n in names if n.endswith(".peak_deceleration") or n.endswith(".dynamic_crush")][:2]
@@ -304,7 +321,36 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("--resume", action="store_true", help="skip the cases already in --out")
     w.add_argument("--metric", action="append", help="metric column(s) to plot")
     w.add_argument("--quiet", action="store_true", help="no progress bar")
-    w.set_defaults(func=_cmd_sweep, executor_given=True)
+    w.set_defaults(func=_cmd_sweep)
+    f = sub.add_parser(
+        "fit", help="calibrate a model to a rigid-barrier crash test",
+        description="Calibrate a model to a rigid-barrier test (an NHTSA folder with its "
+                    ".EV5 header, or an ISO-MME folder) and write it as a scene file. "
+                    "barrier: a Crush element from the barrier force against the "
+                    "crossmember crush, unloading from the rebound; pulse: then least "
+                    "squares of the loading forces and unloading stiffness to the "
+                    "crossmember pulse (ISO/TS 18571 reported); two-mass: the "
+                    "two-mass-spring-damper inverse problem.")
+    f.add_argument("test_dir", help="test folder (NHTSA EV5 + ASCII, or ISO-MME)")
+    f.add_argument("--out", default="fitted.toml", help="scene file to write (default fitted.toml)")
+    f.add_argument("--method", choices=("barrier", "pulse", "two-mass"), default="barrier")
+    f.add_argument("--channels", type=int, nargs="+", metavar="N",
+                   help="crossmember channel numbers (default: all valid ones)")
+    f.add_argument("--points", type=int, default=40, help="loading-table points (default 40)")
+    f.add_argument("--cfc", type=float, default=60, help="filter class of the pulse (default 60)")
+    f.add_argument("--duration", type=float, default=200.0, help="scene duration, ms (default 200)")
+    f.add_argument("--occupant", action="store_true",
+                   help="add the driver on a belt and airbag fitted to the chest channel")
+    f.add_argument("--two-mass", dest="two_mass", choices=("accelerometers", "targets"),
+                   default="accelerometers", help="two-mass inverse problem to solve")
+    f.add_argument("--front", type=int, nargs="+", metavar="N",
+                   help="front (engine) accelerometer channels for --method two-mass")
+    f.add_argument("--m1", type=float, help="front mass, kg, for --method two-mass")
+    f.add_argument("--start", choices=("barrier", "pulse"),
+                   help="force-crush curve to start from (default: barrier when load cells exist)")
+    f.add_argument("--max-nfev", dest="max_nfev", type=int, default=60,
+                   help="most least-squares iterations of the pulse fit")
+    f.set_defaults(func=_cmd_fit)
     return p
 
 

@@ -79,3 +79,16 @@ def test_sweep_command(tmp_path, capsys) -> None:
     assert cli.main(["sweep", "sedan_barrier_14mph", "--vary", "sped=10", "--out",
                      str(tmp_path / "x"), "--quiet"]) == 2
     assert "did you mean 'speed'" in capsys.readouterr().err
+
+
+def test_fit_command_writes_a_scene_that_runs(tmp_path, capsys) -> None:
+    from pathlib import Path
+
+    test_dir = Path(__file__).resolve().parents[2] / "shared" / "data" / "nhtsa" / "v10146"
+    if not test_dir.is_dir():
+        pytest.skip("the NHTSA 10146 data (shared/data) is not beside the checkout")
+    out = tmp_path / "fitted.toml"
+    assert cli.main(["fit", str(test_dir), "--out", str(out)]) == 0
+    assert "ISO/TS 18571" in capsys.readouterr().out
+    assert cli.main(["run", str(out), "--out", str(tmp_path / "run")]) == 0
+    assert cli.main(["fit", str(tmp_path), "--out", str(out)]) == 2
