@@ -257,9 +257,11 @@ def _cmd_fit(args: argparse.Namespace) -> int:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from .validation import validate_command
+    from .validation import validate
 
-    return int(validate_command(args.report))
+    code, text = validate(args.out, plots=not args.no_plots)
+    print(text)
+    return code
 
 
 def _default_metrics(table) -> list[str]:
@@ -351,6 +353,15 @@ def parser() -> argparse.ArgumentParser:
     f.add_argument("--max-nfev", dest="max_nfev", type=int, default=60,
                    help="most least-squares iterations of the pulse fit")
     f.set_defaults(func=_cmd_fit)
+    v = sub.add_parser(
+        "validate", help="run the book's case studies against the closed forms",
+        description="Run every numbered case study of Huang ch. 4-5 through mjcrash (MuJoCo) "
+                    "and the closed forms; print the summary, write validation.md and "
+                    "figures; exit 1 if MuJoCo and a closed form differ by more than 0.5 % "
+                    "(magnitudes) or one output sample (times).")
+    v.add_argument("--out", default="out/validation", help="report folder (default out/validation)")
+    v.add_argument("--no-plots", action="store_true", help="skip the figures")
+    v.set_defaults(func=_cmd_validate)
     return p
 
 

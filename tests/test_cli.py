@@ -92,3 +92,9 @@ def test_fit_command_writes_a_scene_that_runs(tmp_path, capsys) -> None:
     assert "ISO/TS 18571" in capsys.readouterr().out
     assert cli.main(["run", str(out), "--out", str(tmp_path / "run")]) == 0
     assert cli.main(["fit", str(tmp_path), "--out", str(out)]) == 2
+
+
+def test_validate_command(tmp_path, capsys) -> None:
+    assert cli.main(["validate", "--out", str(tmp_path / "v"), "--no-plots"]) == 0
+    assert "all checks pass" in capsys.readouterr().out
+    assert (tmp_path / "v" / "validation.md").is_file()
