@@ -449,12 +449,19 @@ def run_sweep(base: Scenario, cases: Sequence[Mapping[str, float]],
               out: str | os.PathLike[str], *, executor: Executor = "threads",
               nthread: int = 0, chunk: int | None = None, resume: bool = False,
               client: Any = None, scheduler: str | None = None,
-              progress: Callable[[int, int], None] | None = None) -> SweepSummary:
+              progress: Callable[[int, int], None] | None = None,
+              retries: int = 2,
+              case_runner: Callable[[Mapping[str, Any], Mapping[str, float]], dict[str, Any]]
+              = run_case) -> SweepSummary:
     """Run the cases of a sweep of ``base`` and write the table into folder ``out``.
 
     nthread: threads (threads executor) or processes (processes executor); 0: all CPUs.
     chunk: cases written per part file (default: 32 per thread).
     progress: called with (finished, total) after each part is written.
+    retries: how often the cases of a worker process that died are run again (processes
+        and dask executors); a case that still kills its worker is recorded as an error.
+    case_runner: runs one case from (scene dict, parameter values) into a row (the
+        processes and dask executors; for tests and custom metrics); must not raise.
     """
     folder = Path(out)
     scene = scenefile.to_dict(base)
@@ -495,16 +502,36 @@ def run_sweep(base: Scenario, cases: Sequence[Mapping[str, float]],
             written(_run_chunk_threads(scene, todo[start:start + size], nthread))
     elif executor == "processes":
         from concurrent.futures import ProcessPoolExecutor, as_completed
+        from concurrent.futures.process import BrokenProcessPool
 
-        with ProcessPoolExecutor(max_workers=nthread) as pool:
-            futures = [pool.submit(run_case, scene, c) for c in todo]
-            batch: list[dict[str, Any]] = []
-            for fut in as_completed(futures):
-                batch.append(fut.result())
-                if len(batch) >= max(size // 4, 1):
-                    written(batch)
-                    batch = []
-            written(batch)
+        pending = list(todo)
+        attempts = {case_key(c): 0 for c in pending}
+        while pending:
+            lost: list[Mapping[str, float]] = []
+            with ProcessPoolExecutor(max_workers=nthread) as pool:
+                futures = {pool.submit(case_runner, scene, c): c for c in pending}
+                batch: list[dict[str, Any]] = []
+                for fut in as_completed(futures):
+                    try:
+                        batch.append(fut.result())
+                    except BrokenProcessPool:
+                        lost.append(futures[fut])  # its worker died: run it again
+                        continue
+                    if len(batch) >= max(size // 4, 1):
+                        written(batch)
+                        batch = []
+                written(batch)
+            pending = []
+            for c in lost:
+                key = case_key(c)
+                attempts[key] += 1
+                if attempts[key] > retries:
+                    written([{"case": key, **{f"param.{k}": float(v) for k, v in c.items()},
+                              "status": "error", "wall_time": 0.0,
+                              "error": f"WorkerDied: its worker process died {attempts[key]} "
+                                       "times running this case"}])
+                else:
+                    pending.append(c)
     elif executor == "dask":
         from dask.distributed import Client, as_completed as dask_completed
 
@@ -514,11 +541,20 @@ def run_sweep(base: Scenario, cases: Sequence[Mapping[str, float]],
                 raise ValueError("executor 'dask' needs client= or scheduler= (an address)")
             client = Client(scheduler)
         try:
-            futures = [client.submit(run_case, scene, c, key=f"mjcrash-{uuid.uuid4().hex}",
-                                     retries=2, pure=False) for c in todo]
+            # a task whose worker dies is rescheduled by Dask itself (up to its
+            # distributed.scheduler.allowed-failures); ``retries`` covers exceptions
+            futures = {client.submit(case_runner, scene, c, key=f"mjcrash-{uuid.uuid4().hex}",
+                                     retries=retries, pure=False): c for c in todo}
             batch = []
-            for fut in dask_completed(futures):
-                batch.append(fut.result())
+            for fut in dask_completed(list(futures)):
+                try:
+                    batch.append(fut.result())
+                except Exception as exc:  # KilledWorker: the case keeps killing workers
+                    c = futures[fut]
+                    batch.append({"case": case_key(c),
+                                  **{f"param.{k}": float(v) for k, v in c.items()},
+                                  "status": "error", "wall_time": 0.0,
+                                  "error": f"{type(exc).__name__}: {exc}"})
                 if len(batch) >= max(size // 4, 1):
                     written(batch)
                     batch = []

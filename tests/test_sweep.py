@@ -158,3 +158,27 @@ def test_plots(base, tmp_path) -> None:
     assert line.stat().st_size > 1000 and heat.stat().st_size > 1000
     with pytest.raises(ValueError, match="not in the sweep table"):
         sweep.plot_metric(t, "param.sped", "car.peak_deceleration", tmp_path / "x.png")
+
+
+def _dies_once(scene, values):
+    """A case runner whose worker process dies the first time it meets speed 14."""
+    import os
+    from pathlib import Path
+
+    marker = Path(os.environ["MJCRASH_TEST_MARKER"])
+    if values.get("speed") == 14.0 and not marker.exists():
+        marker.write_text("died")
+        os._exit(17)
+    return sweep.run_case(scene, values)
+
+
+def test_a_dying_worker_process_has_its_cases_retried(base, tmp_path, monkeypatch) -> None:
+    monkeypatch.setenv("MJCRASH_TEST_MARKER", str(tmp_path / "marker"))
+    cases = [{"speed": v} for v in (12.0, 14.0, 16.0)]
+    summary = sweep.run_sweep(base, cases, tmp_path / "p", executor="processes", nthread=2,
+                              case_runner=_dies_once)
+    assert (tmp_path / "marker").exists(), "the injected worker death happened"
+    assert (summary.run, summary.failed) == (3, 0)
+    rows = _rows(tmp_path / "p")
+    assert sorted(rows) == sorted(sweep.case_key(c) for c in cases)
+    assert all(r["status"] == "ok" for r in rows.values())
