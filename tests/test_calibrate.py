@@ -14,9 +14,7 @@ from mjcrash.model import BARRIER, BarrierImpact, Crush, Kelvin, Mass, Vehicle
 from mjcrash.simulate import simulate
 from mjcrash.testdata import Channel, TestData, TestObject, read_nhtsa, write_isomme
 
-DATA = Path(__file__).resolve().parents[1] / "shared" / "data" / "nhtsa" / "v10146"
-if not DATA.is_dir():
-    DATA = Path("/work/shared/data/nhtsa/v10146")
+from conftest import NHTSA_10146 as DATA  # noqa: E402
 
 M = 1500.0  # kg
 V = 15.0  # m/s

@@ -82,9 +82,8 @@ def test_sweep_command(tmp_path, capsys) -> None:
 
 
 def test_fit_command_writes_a_scene_that_runs(tmp_path, capsys) -> None:
-    from pathlib import Path
+    from conftest import NHTSA_10146 as test_dir
 
-    test_dir = Path(__file__).resolve().parents[2] / "shared" / "data" / "nhtsa" / "v10146"
     if not test_dir.is_dir():
         pytest.skip("the NHTSA 10146 data (shared/data) is not beside the checkout")
     out = tmp_path / "fitted.toml"

@@ -11,9 +11,7 @@ import pytest
 from mjcrash import testdata as T
 from mjcrash.units import G0, KPH, MM
 
-DATA = Path(__file__).resolve().parents[1] / "shared" / "data" / "nhtsa" / "v10146"
-if not DATA.is_dir():
-    DATA = Path("/work/shared/data/nhtsa/v10146")
+from conftest import NHTSA_10146 as DATA  # noqa: E402
 
 needs_10146 = pytest.mark.skipif(not DATA.is_dir(), reason="NHTSA test 10146 not available")
 
