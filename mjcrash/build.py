@@ -116,6 +116,31 @@ class BuiltModel:
         return exact_xml(self.spec.to_xml(), self.model)
 
 
+def choose_timestep(scenario: Scenario, omega_max: float, *, where: str = "") -> float:
+    """The integration step (s) for a model whose highest natural frequency (or damping
+    rate) is omega_max (rad/s): the largest step dividing the output period with
+    h * omega_max <= H_OMEGA_MAX, or the scenario's own timestep, checked against both
+    rules. ``where`` names what omega_max covers, for the error message."""
+    if omega_max <= 0:
+        raise ValueError(f"{scenario.kind}: the model has no stiffness or damping at all")
+    out_period = 1.0 / scenario.output_rate
+    h_max = H_OMEGA_MAX / omega_max
+    if scenario.timestep is None:
+        return out_period / math.ceil(out_period / h_max * (1 - 1e-12))
+    h = scenario.timestep
+    if h * omega_max > H_OMEGA_MAX * (1 + 1e-9):
+        raise ValueError(
+            f"timestep = {h:g} s: breaks h * omega_max <= {H_OMEGA_MAX} for the "
+            f"model's highest natural frequency omega_max = {omega_max:.6g} rad/s{where}; "
+            f"use timestep <= {h_max:.6g} s (or leave it unset)")
+    stride = out_period / h
+    if abs(stride - round(stride)) > 1e-6 * stride:
+        raise ValueError(
+            f"timestep = {h:g} s: must divide the output period {out_period:g} s "
+            f"(output_rate {scenario.output_rate:g} Hz) into whole steps")
+    return h
+
+
 def _num(values: np.ndarray | float) -> str:
     return " ".join(repr(float(v)) for v in np.atleast_1d(values))
 
@@ -319,24 +344,7 @@ def build(scenario: Scenario) -> BuiltModel:
     omega_k = math.sqrt(max(scipy.linalg.eigh(kmat, mmat, eigvals_only=True).max(), 0.0))
     rate_c = max(scipy.linalg.eigh(cmat, mmat, eigvals_only=True).max(), 0.0)
     omega_max = max(omega_k, rate_c)
-    out_period = 1.0 / scenario.output_rate
-    if omega_max <= 0:
-        raise ValueError(f"{scenario.kind}: the model has no stiffness or damping at all")
-    h_max = H_OMEGA_MAX / omega_max
-    if scenario.timestep is not None:
-        h = scenario.timestep
-        if h * omega_max > H_OMEGA_MAX * (1 + 1e-9):
-            raise ValueError(
-                f"timestep = {h:g} s: breaks h * omega_max <= {H_OMEGA_MAX} for the "
-                f"model's highest natural frequency omega_max = {omega_max:.6g} rad/s; "
-                f"use timestep <= {h_max:.6g} s (or leave it unset)")
-        stride = out_period / h
-        if abs(stride - round(stride)) > 1e-6 * stride:
-            raise ValueError(
-                f"timestep = {h:g} s: must divide the output period {out_period:g} s "
-                f"(output_rate {scenario.output_rate:g} Hz) into whole steps")
-    else:
-        h = out_period / math.ceil(out_period / h_max * (1 - 1e-12))
+    h = choose_timestep(scenario, omega_max)
     spec.option.timestep = h
     spec.compiler.saveinertial = True  # model.xml carries the lumped masses
 

@@ -49,7 +49,7 @@ import scipy.linalg
 
 from . import laws, templates
 from .build import (
-    H_OMEGA_MAX,
+    choose_timestep,
     KEYFRAME,
     ElementSlot,
     _add_plugin_actuator,
@@ -546,25 +546,8 @@ def build3d(scenario: Scenario) -> BuiltModel3D:
         raise ValueError(f"{scenario.kind}: MuJoCo refused the model: {exc}") from exc
     omega_el, rate = b.stiffness(first)
     omega_max = max(omega_el, rate)
-    if omega_max <= 0.0:
-        raise ValueError(f"{scenario.kind}: the model has no stiffness or damping at all")
-    out_period = 1.0 / scenario.output_rate
-    h_max = H_OMEGA_MAX / omega_max
-    if scenario.timestep is not None:
-        h = scenario.timestep
-        if h * omega_max > H_OMEGA_MAX * (1 + 1e-9):
-            raise ValueError(
-                f"timestep = {h:g} s: breaks h * omega_max <= {H_OMEGA_MAX} for the "
-                f"model's highest natural frequency omega_max = {omega_max:.6g} rad/s "
-                f"(elements and contact on the interface masses); use timestep <= "
-                f"{h_max:.6g} s (or leave it unset)")
-        stride = out_period / h
-        if abs(stride - round(stride)) > 1e-6 * stride:
-            raise ValueError(
-                f"timestep = {h:g} s: must divide the output period {out_period:g} s "
-                f"(output_rate {scenario.output_rate:g} Hz) into whole steps")
-    else:
-        h = out_period / math.ceil(out_period / h_max * (1 - 1e-12))
+    h = choose_timestep(scenario, omega_max,
+                        where=" (elements and contact on the interface masses)")
     tau = 1.0 / (CONTACT_DAMPRATIO * omega_max)
     b.add_pairs(tau, scenario.contact_friction)
     b.spec.option.timestep = h

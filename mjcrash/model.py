@@ -19,7 +19,7 @@ field, the value and the rule. Nothing is silently clipped.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, fields
 from typing import ClassVar, Literal, Union
 
 BARRIER = "barrier"

@@ -237,8 +237,8 @@ def reduce(built: BuiltModel, steps: Steps, *,
         raise SimulationError(
             f"{sc.kind}: energy balance error {100 * error:.3g} % of the reference energy "
             f"{reference:.6g} J (at t = {worst * h:.6g} s) exceeds {100 * energy_tolerance:g} %; "
-            f"reduce the timestep (now {h:.3g} s, h*omega_max = {h * built.omega_max:.3g}) or "
-            f"stiffen nothing that the run does not need")
+            f"reduce the timestep (now {h:.3g} s, h*omega_max = {h * built.omega_max:.3g}), "
+            f"or look for an element far stiffer, or a mass far lighter, than the rest")
     return Result(
         scenario=sc, time=time, channels=channels, timestep=h,
         energy_error=error, omega_max=built.omega_max)
