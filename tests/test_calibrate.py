@@ -3,7 +3,6 @@ model simulated by mjcrash, turned into TestData), and the NHTSA 10146 acceptanc
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 
