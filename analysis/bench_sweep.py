@@ -11,7 +11,8 @@ Measured side by side in one run:
 * 3-D: ``--cases-3d`` cases of the offset scene ``small_overlap_64kph`` (speed 50..64
   km/h);
 
-each with the threads executor on one thread and on all cores, and on a 2-worker Dask
+each with the threads executor on one thread and on all cores, the processes executor
+on all cores, and on a 2-worker Dask
 ``LocalCluster`` (processes). The limit is the bare-MuJoCo rate: the scene's model with
 its crush actuators and plugin instances deleted, stepped in C by ``mujoco.batch``
 (no recording), steps/s times cores, divided by the steps of one case. Targets: >= 1.8x
@@ -105,11 +106,12 @@ def main() -> int:
             run(base, warm, "threads", 1)
             one = run(base, cases, "threads", 1)
             many = run(base, cases, "threads", cores)
+            procs = run(base, cases, "processes", cores)
             run(base, warm, "dask", 2, client)
             dask = run(base, cases, "dask", 2, client)
             rate = bare_rate(model, nstep)
             limit = cores * rate / nstep
-            rows.append((label, n, nstep, one, many, dask, rate, limit))
+            rows.append((label, n, nstep, one, many, procs, dask, rate, limit))
     wall = time.perf_counter() - t_start
 
     lines = [
@@ -119,18 +121,19 @@ def main() -> int:
         f"mujoco {mujoco.__version__}; total wall time {wall:.0f} s.",
         "",
         "| scene | cases | steps/case | 1 thread cases/s | "
-        f"{cores} threads cases/s | Dask 2 workers cases/s | bare MuJoCo steps/s (1 core) | "
-        f"limit cases/s ({cores} cores) | speed-up 1 -> {cores} | threads / limit | Dask / limit |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        f"{cores} threads cases/s | {cores} processes cases/s | Dask 2 workers cases/s | "
+        f"bare MuJoCo steps/s (1 core) | limit cases/s ({cores} cores) | "
+        f"speed-up 1 -> {cores} (threads / processes) | best / limit | Dask / limit |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for label, n, nstep, one, many, dask, rate, limit in rows:
-        lines.append(f"| {label} | {n} | {nstep} | {one:.1f} | {many:.1f} | {dask:.1f} | "
-                     f"{rate:,.0f} | {limit:.1f} | {many / one:.2f} | {many / limit:.2f} | "
-                     f"{dask / limit:.2f} |")
+    for label, n, nstep, one, many, procs, dask, rate, limit in rows:
+        lines.append(f"| {label} | {n} | {nstep} | {one:.1f} | {many:.1f} | {procs:.1f} | "
+                     f"{dask:.1f} | {rate:,.0f} | {limit:.1f} | {many / one:.2f} / "
+                     f"{procs / one:.2f} | {max(many, procs) / limit:.2f} | {dask / limit:.2f} |")
     lines += ["", "Targets: speed-up >= 1.8 from one thread to two; >= 0.8 of the limit.", "",
               "## A million cases on a cluster", ""]
-    for label, n, nstep, one, many, dask, rate, limit in rows:
-        per_core = many / cores
+    for label, n, nstep, one, many, procs, dask, rate, limit in rows:
+        per_core = max(many, procs) / cores
         for ncore in (64, 512):
             hours = 1e6 / (per_core * ncore) / 3600
             lines.append(f"- {label}: {per_core:.1f} cases/s per core measured here -> "

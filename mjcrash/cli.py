@@ -315,9 +315,12 @@ def parser() -> argparse.ArgumentParser:
                    help="grid (default) or random / lhs (Latin hypercube) sampling")
     w.add_argument("--seed", type=int, default=0, help="seed of random and lhs sampling")
     w.add_argument("--out", default="out/sweep", help="output folder (default: out/sweep)")
-    w.add_argument("--executor", choices=("threads", "processes", "dask"), default="threads",
-                   help="threads: mujoco.batch C threads (default); processes: a process "
-                        "pool; dask: Dask distributed (--scheduler)")
+    w.add_argument("--executor", choices=("auto", "threads", "processes", "dask"),
+                   default="auto",
+                   help="auto (default): processes on several cores, else threads; threads: "
+                        "mujoco.batch C threads in this process; processes: a process pool, "
+                        "each worker running its cases as a mujoco.batch; dask: Dask "
+                        "distributed (--scheduler)")
     w.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address")
     w.add_argument("--threads", type=int, default=0, help="threads or processes (0: all CPUs)")
     w.add_argument("--resume", action="store_true", help="skip the cases already in --out")

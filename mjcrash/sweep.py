@@ -8,12 +8,15 @@ one row of the table: its parameter values (SI), its metrics (flattened
 
 Execution (``executor=``):
 
+* ``"auto"`` (default): on one thread ``"threads"``, on more ``"processes"`` (the
+  build and reduction of each case are Python, which threads cannot run in parallel).
 * ``"threads"``: cases with the same model structure and step count run together in
   ``mujoco.batch`` C threads, each on its own compiled model; the Python reduction of
   each case to its metrics follows. Results are bit for bit those of
   :func:`mjcrash.simulate.simulate` on the same case.
-* ``"processes"``: a process pool, one case per task (for scenes whose cases differ in
-  structure, or 3D scenes).
+* ``"processes"``: a process pool; each task is a few cases run as one single-thread
+  ``mujoco.batch`` (bit for bit the same results); a worker that dies has its cases
+  run again.
 * ``"dask"``: Dask distributed; pass ``client=`` (a ``dask.distributed.Client``) or
   ``scheduler=`` (its address). Tasks of a worker that dies are retried.
 
@@ -54,7 +57,7 @@ CLI_UNITS: Mapping[str, str] = {
     "energy": "kJ", "dimensionless": "", "jerk": "g/ms", "angle": "deg",
 }
 META = "_sweep.json"
-Executor = Literal["threads", "processes", "dask"]
+Executor = Literal["auto", "threads", "processes", "dask"]
 
 
 # --------------------------------------------------------------------------------------
@@ -383,6 +386,15 @@ def _run_chunk_threads(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, fl
     return rows  # type: ignore[return-value]
 
 
+def _run_task(scene: Mapping[str, Any], cases: Sequence[Mapping[str, float]],
+              case_runner: Callable[[Mapping[str, Any], Mapping[str, float]], dict[str, Any]]
+              ) -> list[dict[str, Any]]:
+    """A process-pool task: its cases as one single-thread batch, or one by one."""
+    if case_runner is run_case:
+        return _run_chunk_threads(scene, cases, 1)
+    return [case_runner(scene, c) for c in cases]
+
+
 # --------------------------------------------------------------------------------------
 # the table
 
@@ -446,7 +458,7 @@ class SweepSummary:
 
 
 def run_sweep(base: Scenario, cases: Sequence[Mapping[str, float]],
-              out: str | os.PathLike[str], *, executor: Executor = "threads",
+              out: str | os.PathLike[str], *, executor: Executor = "auto",
               nthread: int = 0, chunk: int | None = None, resume: bool = False,
               client: Any = None, scheduler: str | None = None,
               progress: Callable[[int, int], None] | None = None,
@@ -487,6 +499,8 @@ def run_sweep(base: Scenario, cases: Sequence[Mapping[str, float]],
     size = chunk or 32 * nthread
     finished, failed = 0, 0
     t0 = time.perf_counter()
+    if executor == "auto":  # all cores: processes, each running its cases as a batch
+        executor = "processes" if nthread > 1 and len(todo) >= 4 * nthread else "threads"
 
     def written(rows: Sequence[Mapping[str, Any]]) -> None:
         nonlocal finished, failed
@@ -504,18 +518,22 @@ def run_sweep(base: Scenario, cases: Sequence[Mapping[str, float]],
         from concurrent.futures import ProcessPoolExecutor, as_completed
         from concurrent.futures.process import BrokenProcessPool
 
+        # tasks of a few cases each: a worker runs them as one mujoco.batch (default
+        # runner) or one by one (a custom case_runner)
+        per_task = max(1, min(16, len(todo) // (4 * nthread) or 1))
         pending = list(todo)
         attempts = {case_key(c): 0 for c in pending}
         while pending:
             lost: list[Mapping[str, float]] = []
+            tasks = [pending[i:i + per_task] for i in range(0, len(pending), per_task)]
             with ProcessPoolExecutor(max_workers=nthread) as pool:
-                futures = {pool.submit(case_runner, scene, c): c for c in pending}
+                futures = {pool.submit(_run_task, scene, t, case_runner): t for t in tasks}
                 batch: list[dict[str, Any]] = []
                 for fut in as_completed(futures):
                     try:
-                        batch.append(fut.result())
+                        batch.extend(fut.result())
                     except BrokenProcessPool:
-                        lost.append(futures[fut])  # its worker died: run it again
+                        lost.extend(futures[fut])  # their worker died: run them again
                         continue
                     if len(batch) >= max(size // 4, 1):
                         written(batch)
@@ -563,7 +581,7 @@ def run_sweep(base: Scenario, cases: Sequence[Mapping[str, float]],
             if own:
                 client.close()
     else:
-        raise ValueError(f"executor = {executor!r}: must be 'threads', 'processes' or 'dask'")
+        raise ValueError(f"executor = {executor!r}: must be 'auto', 'threads', 'processes' or 'dask'")
     return SweepSummary(folder=folder, total=len(cases), run=finished, skipped=skipped,
                         failed=failed, seconds=time.perf_counter() - t0)
 
