@@ -24,6 +24,8 @@ read-only arrays [n]. Characteristic roots are complex arrays (1/s).
 
 from __future__ import annotations
 
+import abc
+
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -589,7 +591,7 @@ class HybridResponse:
 
 
 @dataclass(frozen=True)
-class _Hybrid:
+class _Hybrid(abc.ABC):
     mass: float
     k1: float
     k2: float
@@ -604,9 +606,9 @@ class _Hybrid:
         _finite("speed", self.speed)
 
     @property
+    @abc.abstractmethod
     def characteristic_coefficients(self) -> tuple[float, float, float, float]:
         """(1, t, u, v) of the monic cubic s^3 + t s^2 + u s + v = 0 (1/s, 1/s^2, 1/s^3)."""
-        raise NotImplementedError
 
     @cached_property
     def characteristic_roots(self) -> ComplexArray:
@@ -1234,7 +1236,7 @@ class OccupantPeak:
     daf: float
 
 
-class _Occupant:
+class _Occupant(abc.ABC):
     """Piecewise machinery shared by the occupant models (free flight, coupling,
     pulse end). Subclasses are frozen dataclasses with ``restraint_omega`` (rad/s),
     ``slack`` (m) and ``duration`` (s) fields and the pulse-specific methods."""
@@ -1252,21 +1254,26 @@ class _Occupant:
 
     # pulse specifics, valid for 0 <= t <= duration
     @property
-    def reference(self) -> float:  # pragma: no cover - abstract
-        raise NotImplementedError
+    @abc.abstractmethod
+    def reference(self) -> float:
+        """The excitation's reference magnitude (m/s^2) that the DAF divides by."""
 
-    def _pulse(self, t: FloatArray) -> FloatArray:  # pragma: no cover - abstract
-        raise NotImplementedError
+    @abc.abstractmethod
+    def _pulse(self, t: FloatArray) -> FloatArray:
+        """The excitation a(t) (m/s^2) inside the pulse."""
 
-    def _free(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:  # pragma: no cover
-        raise NotImplementedError
+    @abc.abstractmethod
+    def _free(self, t: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Relative displacement and velocity in free flight (m, m/s)."""
 
+    @abc.abstractmethod
     def _forced(self, t0: float, u0: float, v0: float, t: FloatArray
-                ) -> tuple[FloatArray, FloatArray]:  # pragma: no cover - abstract
-        raise NotImplementedError
+                ) -> tuple[FloatArray, FloatArray]:
+        """Relative motion coupled to the restraint from state (u0, v0) at t0."""
 
-    def _contact_in_pulse(self) -> float | None:  # pragma: no cover - abstract
-        raise NotImplementedError
+    @abc.abstractmethod
+    def _contact_in_pulse(self) -> float | None:
+        """Time (s) the slack is taken up inside the pulse, None if it is not."""
 
     def _periods(self) -> list[float]:
         return [2.0 * math.pi / self.restraint_omega]
