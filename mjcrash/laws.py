@@ -21,6 +21,7 @@ standard_solid  s, inner node: damper deflection of the Maxwell branch (hybrid1)
                 deflection of the Kelvin unit (hybrid2) (m)
 belt            p, load-limiter payout (m)
 pulse           unused
+series_solid    s_front, inner node of the front solid (m); state[1]: s_rear
 =============== ======================================================================
 
 ``force`` is a pure function of (x, v, state, t) and is what the plugin's compute
@@ -37,11 +38,11 @@ from typing import Sequence
 import numpy as np
 
 from .model import (
-    Belt, Crush, Element, HalfSinePulse, Kelvin, Maxwell, Pulse, SinePulse,
+    Belt, Crush, Element, HalfSinePulse, Kelvin, Maxwell, Pulse, SeriesSolid, SinePulse,
     StandardSolid, TablePulse, TeswPulse,
 )
 
-CRUSH, KELVIN_CONTACT, MAXWELL, STANDARD_SOLID, BELT, PULSE = 1, 2, 3, 4, 5, 6
+CRUSH, KELVIN_CONTACT, MAXWELL, STANDARD_SOLID, BELT, PULSE, SERIES_SOLID = 1, 2, 3, 4, 5, 6, 7
 PULSE_TESW, PULSE_HALFSINE, PULSE_SINE, PULSE_TABLE = 1, 2, 3, 4
 NSTATE = 2
 PLUGIN_NAME = "mjcrash.element"
@@ -61,6 +62,8 @@ def pack(element: Element) -> np.ndarray:
       maxwell:        0 kind, 1 k, 2 c, 3 contact (0/1)
       standard_solid: 0 kind, 1 k1, 2 k2, 3 c, 4 form (1/2), 5 contact (0/1)
       belt:           0 kind, 1 k, 2 slack, 3 load limit
+      series_solid:   0 kind, 1 k1, 2 k2, 3 c, 4 form (1/2) of the front solid,
+                      5 k1, 6 k2, 7 c, 8 form of the rear solid
     """
     if isinstance(element, Crush):
         d = [p[0] for p in element.loading]
@@ -78,6 +81,11 @@ def pack(element: Element) -> np.ndarray:
                          float(element.contact)])
     if isinstance(element, Belt) and element.load_limit is not None:
         return np.array([BELT, element.k, element.slack, element.load_limit])
+    if isinstance(element, SeriesSolid):
+        ff = 1.0 if element.form_front == "hybrid1" else 2.0
+        fr = 1.0 if element.form_rear == "hybrid1" else 2.0
+        return np.array([SERIES_SOLID, element.k1_front, element.k2_front, element.c_front, ff,
+                         element.k1_rear, element.k2_rear, element.c_rear, fr])
     raise ValueError(f"{element.owner}: not a crush-actuator element (it is a tendon)")
 
 
@@ -186,7 +194,33 @@ def force(p: np.ndarray, x: float, v: float, state: Sequence[float], t: float = 
         return float(min(p[1] * e, p[3]))
     if kind == PULSE:
         return float(p[1] * pulse_accel(p, t))
+    if kind == SERIES_SOLID:
+        kf, gf, _hf, _cf, kr, gr, _hr, _cr, ks = _series(p)
+        y = (kr * x + gf * state[0] - gr * state[1]) / ks
+        return float(kf * y - gf * state[0])
     raise ValueError(f"unknown law kind {kind}")
+
+
+def _solid(k1: float, k2: float, form: float) -> tuple[float, float, float]:
+    """(K, G, H) of a standard solid: F = K y - G s and c ds/dt = G y - H s."""
+    if form == 1.0:  # k1 parallel (k2 series c)
+        return k1 + k2, k2, k2
+    return k2, k2, k1 + k2  # k2 series (k1 parallel c)
+
+
+def _series(p: np.ndarray) -> tuple[float, ...]:
+    """(K, G, H, c) of the front and of the rear solid, and K_front + K_rear."""
+    kf, gf, hf = _solid(p[1], p[2], p[4])
+    kr, gr, hr = _solid(p[5], p[6], p[8])
+    return kf, gf, hf, p[3], kr, gr, hr, p[7], kf + kr
+
+
+def series_junction(p: np.ndarray, x: np.ndarray, s_front: np.ndarray,
+                    s_rear: np.ndarray) -> np.ndarray:
+    """Deflection (m) of the front solid of a series_solid law: the massless junction
+    carries one force, K_f y - G_f s_f = K_r (x - y) - G_r s_r."""
+    kf, gf, _hf, _cf, kr, gr, _hr, _cr, ks = _series(p)
+    return (kr * np.asarray(x) + gf * np.asarray(s_front) - gr * np.asarray(s_rear)) / ks
 
 
 def pulse_accel(p: np.ndarray, t: float) -> float:
@@ -245,6 +279,24 @@ def advance(p: np.ndarray, x0: float, x1: float, h: float, state: Sequence[float
         k, slack, limit = p[1], p[2], p[3]
         if k * (x1 - slack - s[0]) > limit:
             s[0] = x1 - slack - limit / k
+    elif kind == SERIES_SOLID:
+        # ds/dt = A s + b x with the junction eliminated; trapezoidal rule (A-stable,
+        # second order), x linear over the step
+        kf, gf, hf, cf, kr, gr, hr, cr, ks = _series(p)
+        a00 = (gf * gf / ks - hf) / cf
+        a01 = -gf * gr / (ks * cf)
+        a10 = -gf * gr / (ks * cr)
+        a11 = (gr * gr / ks - hr) / cr
+        b0 = gf * kr / (ks * cf)
+        b1 = gr * kf / (ks * cr)
+        q = 0.5 * h
+        xm = 0.5 * (x0 + x1)
+        r0 = s[0] + q * (a00 * s[0] + a01 * s[1]) + h * b0 * xm
+        r1 = s[1] + q * (a10 * s[0] + a11 * s[1]) + h * b1 * xm
+        m00, m01, m10, m11 = 1.0 - q * a00, -q * a01, -q * a10, 1.0 - q * a11
+        det = m00 * m11 - m01 * m10
+        s[0] = (m11 * r0 - m01 * r1) / det
+        s[1] = (m00 * r1 - m10 * r0) / det
     return s
 
 
@@ -285,7 +337,23 @@ def elastic_energy(p: np.ndarray, x: np.ndarray, s: np.ndarray) -> np.ndarray:
         return 0.5 * f ** 2 / p[1]
     if kind == PULSE:
         return np.zeros_like(x)
+    if kind == SERIES_SOLID:
+        raise ValueError("series_solid: use series_elastic_energy (two states)")
     raise ValueError(f"unknown law kind {kind}")
+
+
+def series_elastic_energy(p: np.ndarray, x: np.ndarray, s_front: np.ndarray,
+                          s_rear: np.ndarray) -> np.ndarray:
+    """Recoverable energy (J) of a series_solid law: both solids' springs."""
+    y = series_junction(p, x, s_front, s_rear)
+    return (_solid_energy(p[1], p[2], p[4], y, np.asarray(s_front))
+            + _solid_energy(p[5], p[6], p[8], np.asarray(x) - y, np.asarray(s_rear)))
+
+
+def _solid_energy(k1: float, k2: float, form: float, y: np.ndarray, s: np.ndarray) -> np.ndarray:
+    if form == 1.0:
+        return 0.5 * k1 * y ** 2 + 0.5 * k2 * (y - s) ** 2
+    return 0.5 * k2 * (y - s) ** 2 + 0.5 * k1 * s ** 2
 
 
 def run_history(p: np.ndarray, x: np.ndarray, h: float, t0: float = 0.0) -> tuple[np.ndarray, np.ndarray]:

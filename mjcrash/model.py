@@ -267,6 +267,42 @@ class StandardSolid(Element):
 
 
 @dataclass(frozen=True)
+class SeriesSolid(Element):
+    """Two standard solids in series through a massless junction: the front solid (at the
+    front end) and the rear solid, each of form "hybrid1" or "hybrid2" as in
+    :class:`StandardSolid`. The junction carries one force and has no mass (no
+    interface body, no spurious high mode); both inner nodes are carried as state.
+    This is Huang's two-hybrid vehicle-to-vehicle structure (Fig. 5.7) without the light
+    interface weight. Bilateral (linear) law.
+    """
+
+    k1_front: float = 0.0
+    k2_front: float = 0.0
+    c_front: float = 0.0
+    form_front: Literal["hybrid1", "hybrid2"] = "hybrid1"
+    k1_rear: float = 0.0
+    k2_rear: float = 0.0
+    c_rear: float = 0.0
+    form_rear: Literal["hybrid1", "hybrid2"] = "hybrid1"
+    kind: ClassVar[str] = "series_solid"
+    stateful: ClassVar[bool] = True
+
+    def _check(self, name: str, value: object) -> None:
+        if name.startswith(("k1_", "k2_", "c_")):
+            object.__setattr__(self, name, _positive(self.owner, name, value))  # type: ignore[arg-type]
+        elif name.startswith("form_") and value not in ("hybrid1", "hybrid2"):
+            _fail(self.owner, name, value, "must be 'hybrid1' or 'hybrid2'")
+
+    def _instant(self, part: str) -> float:
+        k1, k2 = getattr(self, f"k1_{part}"), getattr(self, f"k2_{part}")
+        return k1 + k2 if getattr(self, f"form_{part}") == "hybrid1" else k2
+
+    def max_stiffness(self) -> float:
+        kf, kr = self._instant("front"), self._instant("rear")
+        return kf * kr / (kf + kr)
+
+
+@dataclass(frozen=True)
 class Crush(Element):
     """Crushable structure: compression only, with hysteresis and permanent set.
 
@@ -388,9 +424,10 @@ class Belt(Element):
         return self.k
 
 
-AnyElement = Union[Spring, Damper, Kelvin, Maxwell, StandardSolid, Crush, Belt]
+AnyElement = Union[Spring, Damper, Kelvin, Maxwell, StandardSolid, SeriesSolid, Crush, Belt]
 ELEMENT_TYPES: dict[str, type[Element]] = {
-    cls.kind: cls for cls in (Spring, Damper, Kelvin, Maxwell, StandardSolid, Crush, Belt)
+    cls.kind: cls for cls in (Spring, Damper, Kelvin, Maxwell, StandardSolid, SeriesSolid,
+                              Crush, Belt)
 }
 
 

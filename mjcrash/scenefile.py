@@ -107,6 +107,7 @@ from .model import (
     Maxwell,
     Scenario,
     SinePulse,
+    SeriesSolid,
     SledTest,
     Spring,
     StandardSolid,
@@ -188,6 +189,12 @@ FIELDS: Mapping[type, Mapping[str, Field]] = MappingProxyType({
     StandardSolid: MappingProxyType({
         **_ENDS, "k1": _q("stiffness", True), "k2": _q("stiffness", True),
         "c": _q("damping", True), "form": _TEXT, "contact": _FLAG,
+    }),
+    SeriesSolid: MappingProxyType({
+        **_ENDS, "k1_front": _q("stiffness", True), "k2_front": _q("stiffness", True),
+        "c_front": _q("damping", True), "form_front": _TEXT,
+        "k1_rear": _q("stiffness", True), "k2_rear": _q("stiffness", True),
+        "c_rear": _q("damping", True), "form_rear": _TEXT,
     }),
     Crush: MappingProxyType({
         **_ENDS, "loading": Field("curve", required=True),

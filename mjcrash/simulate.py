@@ -126,9 +126,13 @@ def element_force(slot: ElementSlot, steps: Steps) -> np.ndarray:
 
 
 def element_elastic(slot: ElementSlot, x: np.ndarray, state: np.ndarray) -> np.ndarray:
-    """Recoverable energy (J) of an element at deflections x with states state."""
+    """Recoverable energy (J) of an element at deflections x [n] with law states
+    ``state``: [n, NSTATE] (or [n], the first state only, for one-state laws)."""
     if slot.params is not None:
-        return laws.elastic_energy(slot.params, x, state)
+        state = np.asarray(state)
+        if int(slot.params[0]) == laws.SERIES_SOLID:
+            return laws.series_elastic_energy(slot.params, x, state[:, 0], state[:, 1])
+        return laws.elastic_energy(slot.params, x, state[:, 0] if state.ndim == 2 else state)
     lo, hi = slot.deadband
     excess = np.where(x > hi, x - hi, 0.0) + np.where(x < lo, x - lo, 0.0)
     return 0.5 * slot.stiffness * excess ** 2
@@ -203,8 +207,8 @@ def reduce(built: BuiltModel, steps: Steps, *,
         x = steps.ten_length[:, slot.tendon]
         f = element_force(slot, steps)
         xdot = vbar @ slot.coef
-        state = (steps.plugin_state[:, slot.state_adr] if slot.state_adr >= 0
-                 else np.zeros(nstep + 1))
+        state = (steps.plugin_state[:, slot.state_adr:slot.state_adr + laws.NSTATE]
+                 if slot.state_adr >= 0 else np.zeros((nstep + 1, laws.NSTATE)))
         work = _trapezoid_cumulative(f * xdot, h)
         elastic = element_elastic(slot, x, state)
         absorbed = work - elastic if slot.dissipative else np.zeros_like(work)

@@ -47,6 +47,7 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
+from . import laws
 from .build3d import BuiltModel3D, ElementSlot3D, VehicleSlot
 from .result import Result
 from .simulate import (
@@ -242,8 +243,8 @@ def run3d(built: BuiltModel3D, *, energy_tolerance: float = ENERGY_TOLERANCE) ->
             elastic = 0.5 * slot.stiffness * excess ** 2
         else:
             f = element_force(slot, steps)  # type: ignore[arg-type]
-            state = (steps.plugin_state[:, slot.state_adr] if slot.state_adr >= 0
-                     else np.zeros(nstep + 1))
+            state = (steps.plugin_state[:, slot.state_adr:slot.state_adr + laws.NSTATE]
+                     if slot.state_adr >= 0 else np.zeros((nstep + 1, laws.NSTATE)))
             elastic = element_elastic(slot, x, state)
         work = _trapezoid_cumulative(f * (vbar @ slot.coef), h)
         absorbed = work - elastic if slot.dissipative else np.zeros_like(work)

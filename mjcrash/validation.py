@@ -47,6 +47,7 @@ from .metrics import metrics
 from .model import (
     BarrierImpact,
     Belt,
+    SeriesSolid,
     HalfSinePulse,
     Kelvin,
     Mass,
@@ -1531,6 +1532,26 @@ def case_two_hybrid() -> tuple[Case, dict]:
         info("effective model vs exact chain: relative peak", "g", float(np.min(ref.a)) / G0,
              ch.a[ic] / G0, note="Eq. 5.3 exact only for proportional structures"),
     ]
+    # the same chain in mjcrash: one SeriesSolid (massless junction) on the effective mass
+    (k1a, k2a, ca), (k1b, k2b, cb) = TWO_HYBRID_M2, TWO_HYBRID_M1
+    pair = SeriesSolid("pair", "barrier", "mass", k1_front=k1a, k2_front=k2a, c_front=ca,
+                       k1_rear=k1b, k2_rear=k2b, c_rear=cb)
+    rs = run(BarrierImpact(vehicle=Vehicle("effective", (Mass("mass", me),), (pair,)),
+                           speed=v, duration=0.12))
+    a_s = rs["effective/mass/a"]
+    ch_s = chain.response(rs.time)
+    js = int(np.argmin(a_s))
+    rows += [
+        mag("mjcrash SeriesSolid (massless junction): relative peak", "g", a_s[js] / G0,
+            float(np.min(ch_s.a)) / G0, "-51", "vs the exact chain"),
+        tim("mjcrash SeriesSolid: time of the peaks", rs.time[js] / MS,
+            _argmin_time(lambda q: chain.response(q).a, rs.time, int(np.argmin(ch_s.a))) / MS,
+            _sample_ms(rs), "45"),
+        mag("mjcrash SeriesSolid: m2 peak (factor m1/(m1+m2))", "g", -f2 * a_s[js] / G0,
+            -f2 * float(np.min(ch_s.a)) / G0, "34"),
+        info("mjcrash SeriesSolid: max |a - exact chain| / peak (no saw-tooth)", "-",
+             float(np.max(np.abs(a_s - ch_s.a)) / -np.min(ch_s.a)), 0.0),
+    ]
     data = {"eff": (re, ref), "chain": (tc, ch), "factors": (f1, f2), "iface": {}}
     ka, kb = (TWO_HYBRID_M1[0] + TWO_HYBRID_M1[1]), (TWO_HYBRID_M2[0] + TWO_HYBRID_M2[1])
     for mi, label in ((5 * LB, "5 lb interfaces"), (2.5 * LB, "2.5 lb interfaces (a 5 lb pair)")):
@@ -1609,20 +1630,20 @@ def case_two_hybrid() -> tuple[Case, dict]:
         ("mjcrash's massless series elements avoid it: the one-hybrid effective model is one "
         "`StandardSolid` whose inner node (the damper stroke) is massless plugin state, and "
         "it has no ripple at all (max deviation from the closed form ~1e-8 of the peak)."),
-        ("On the two-mass system itself the ripple cannot be removed with today's elements: "
-        "the junction of the two vehicles' structures is a body in `VehicleImpact`, and no "
-        "element joins two hybrid structures without a node. That needs one more plugin "
-        "law, a two-hybrid series element: F = (k1a + k2a) y - k2a s_a with the junction "
-        "deflection solved from the force balance, y = ((k1b + k2b) x - k2b s_b + k2a s_a) / "
-        "(k1a + k2a + k1b + k2b), and two states s_a, s_b (the damper strokes: "
-        "c_a s_a' = k2a (y - s_a), c_b s_b' = k2b (x - y - s_b)), which fits the plugin's two "
-        "state slots. `SeriesHybridChain` here is its closed (modal) solution."),
+        ("On the two-mass system itself the junction of the two structures needs no body "
+        "either: `SeriesSolid` joins two standard solids through a massless junction whose "
+        "deflection is solved from the force balance, y = ((k1b + k2b) x - k2b s_b + k2a s_a) "
+        "/ (k1a + k2a + k1b + k2b), F = (k1a + k2a) y - k2a s_a, with the two damper strokes "
+        "as the plugin's two states (c_a s_a' = k2a (y - s_a), c_b s_b' = k2b (x - y - s_b)). "
+        "On the effective mass it follows the exact chain (`SeriesHybridChain`, modal) with "
+        "no ripple; the rows above enforce it."),
     )
     setup = ("Table 5.1: m1 = 6 klb at 60 mph with structure (k = 3, 6 klb/in, c = 0.08), "
              "m2 = 3 klb at rest with (6, 12, 0.1), both hybrid #1. Enforced: the one-hybrid "
              "effective model (`StandardSolid` (2, 4, 0.0444) on the 2 klb effective mass, "
              "bonded) against `closedform.HybridModel1`, individual decelerations by the mass "
-             "reduction factors. Info: mjcrash's `VehicleImpact` of the two structures with "
+             "reduction factors, and the two structures in series through `SeriesSolid`'s "
+             "massless junction on the effective mass against the exact chain. Info: mjcrash's `VehicleImpact` of the two structures with "
              "5 lb and 2.5 lb interface masses (100 kHz output), against the exact massless "
              "chain (`mjcrash.validation.SeriesHybridChain`, modal; closedform has none) and "
              "the linear modes of the interface arrangement (`interface_modes`).")

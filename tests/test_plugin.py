@@ -34,6 +34,7 @@ from mjcrash.model import (
     Kelvin,
     Maxwell,
     SinePulse,
+    SeriesSolid,
     StandardSolid,
     TablePulse,
     TeswPulse,
@@ -245,6 +246,18 @@ def standard_solid(rng: np.random.Generator, form: str, contact: bool) -> Standa
                          form=form, contact=contact)  # type: ignore[arg-type]
 
 
+def series_solid(rng: np.random.Generator, form_front: str, form_rear: str) -> SeriesSolid:
+    def part(form: str) -> tuple[float, float, float]:
+        k1, k2 = u(rng, 0.3, 1.5) * KS, u(rng, 0.3, 1.5) * KS
+        tau = u(rng, 2e-3, 2e-2)
+        return k1, k2, (k2 if form == "hybrid1" else k1 + k2) * tau
+
+    (k1f, k2f, cf), (k1r, k2r, cr) = part(form_front), part(form_rear)
+    return SeriesSolid(name="pair", front="barrier", rear="m", k1_front=k1f, k2_front=k2f,
+                       c_front=cf, form_front=form_front, k1_rear=k1r, k2_rear=k2r,  # type: ignore[arg-type]
+                       c_rear=cr, form_rear=form_rear)  # type: ignore[arg-type]
+
+
 def belt(rng: np.random.Generator) -> Belt:
     k = u(rng, 0.5, 2.0) * KS
     return Belt(name="b", front="m", rear="sled", k=k, slack=u(rng, 0.1, 0.3) * SCALE,
@@ -346,6 +359,15 @@ def regimes(p: np.ndarray, x: np.ndarray, v: np.ndarray, s: np.ndarray,
         if grew.size and np.any(e[grew[0] + 1:] <= 0) and np.any(
                 (e[grew[0] + 1:] > 0) & (f[grew[0] + 1:] < p[3])):
             seen.add("re-engaged after payout")
+    elif kind == laws.SERIES_SOLID:
+        if np.any(x > 0):
+            seen.add("compressed")
+        if np.any(x < 0):
+            seen.add("extended")
+        for j, name in ((0, "front"), (1, "rear")):
+            ds = np.diff(s_after[:, j])
+            if np.any(ds < 0) and np.any(ds > 0):
+                seen.add(f"{name} damper both ways")
     elif kind == laws.PULSE:
         a = np.array([laws.pulse_accel(p, ti) for ti in t])
         shape = int(p[2])
@@ -380,6 +402,8 @@ def required(p: np.ndarray) -> set[str]:
         return need
     if kind == laws.BELT:
         return {"slack", "elastic", "limited", "re-engaged after payout"}
+    if kind == laws.SERIES_SOLID:
+        return {"compressed", "extended", "front damper both ways", "rear damper both ways"}
     shape = int(p[2])
     if shape == laws.PULSE_SINE and p[5] >= laws.FOREVER:
         return {"before", "during"}
@@ -489,6 +513,10 @@ CASES: dict[str, tuple[Callable[[np.random.Generator], np.ndarray], str]] = {
     "standard_solid hybrid2 contact": (
         lambda r: laws.pack(standard_solid(r, "hybrid2", True)), "two"),
     "belt load limit": (lambda r: laws.pack(belt(r)), "two"),
+    "series_solid hybrid1-hybrid1": (
+        lambda r: laws.pack(series_solid(r, "hybrid1", "hybrid1")), "two"),
+    "series_solid hybrid2-hybrid1": (
+        lambda r: laws.pack(series_solid(r, "hybrid2", "hybrid1")), "one"),
     "pulse tesw": (lambda r: pulse(r, "tesw"), "joint"),
     "pulse halfsine": (lambda r: pulse(r, "halfsine"), "joint"),
     "pulse sine": (lambda r: pulse(r, "sine"), "joint"),

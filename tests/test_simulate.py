@@ -257,3 +257,34 @@ def test_vehicle_impact_symmetry() -> None:
     wall = simulate(BarrierImpact(vehicle=car("a"), speed=12.0, duration=0.15))
     assert r["a/body/x"].max() == pytest.approx(wall["a/body/x"].max(), rel=5e-3), \
         "symmetric impact = rigid-wall impact at the same speed"
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, None])
+def test_series_solid_massless_chain_against_closed_form(seed) -> None:
+    """Two hybrid #1 structures in series through the massless junction (SeriesSolid) on
+    the effective mass equal the modal solution of the chain (Huang Table 5.1 for
+    seed None, random otherwise): no interface body, so no saw-tooth."""
+    from mjcrash.model import SeriesSolid
+    from mjcrash.units import INCH, KLB, LBF, MPH
+    from mjcrash.validation import SeriesHybridChain
+
+    k, c = 1000 * LBF / INCH, 1000 * LBF / INCH
+    if seed is None:
+        a, b, m, v = (6 * k, 12 * k, 0.1 * c), (3 * k, 6 * k, 0.08 * c), 2 * KLB, 60 * MPH
+    else:
+        rng = np.random.default_rng(seed)
+        a = tuple(rng.uniform(0.5, 2.0, 3) * (6 * k, 12 * k, 0.1 * c))
+        b = tuple(rng.uniform(0.5, 2.0, 3) * (3 * k, 6 * k, 0.08 * c))
+        m, v = rng.uniform(500.0, 1500.0), rng.uniform(10.0, 25.0)
+    pair = SeriesSolid("pair", "barrier", "m", k1_front=a[0], k2_front=a[1], c_front=a[2],
+                       k1_rear=b[0], k2_rear=b[1], c_rear=b[2])
+    sc = BarrierImpact(vehicle=Vehicle("eff", (Mass("m", m),), (pair,)), speed=v,
+                       duration=0.12, timestep=1e-5)
+    r = simulate(sc)
+    ref = SeriesHybridChain(mass=m, first=a, second=b, speed=v).response(r.time)
+    x, acc = r["eff/m/x"], r["eff/m/a"]
+    dt = r.time[1] - r.time[0]
+    assert np.max(np.abs(x - ref.x)) < 5e-3 * np.max(np.abs(ref.x)), "crush history"
+    assert np.max(np.abs(acc - ref.a)) < 5e-3 * np.max(np.abs(ref.a)), "deceleration history"
+    assert abs(r.time[np.argmax(-acc)] - r.time[np.argmax(-ref.a)]) <= dt, "time of peak"
+    assert r.energy_error < 1e-3, "energy ledger"

@@ -32,7 +32,8 @@
 #define NUMERIC_PREFIX "mjcrash/"
 #define PLUGIN_NAME "mjcrash.element"
 
-enum { CRUSH = 1, KELVIN_CONTACT = 2, MAXWELL = 3, STANDARD_SOLID = 4, BELT = 5, PULSE = 6 };
+enum { CRUSH = 1, KELVIN_CONTACT = 2, MAXWELL = 3, STANDARD_SOLID = 4, BELT = 5, PULSE = 6,
+       SERIES_SOLID = 7 };
 enum { PULSE_TESW = 1, PULSE_HALFSINE = 2, PULSE_SINE = 3, PULSE_TABLE = 4 };
 
 // the double nearest pi, as Python's math.pi
@@ -51,9 +52,9 @@ static int required_size(const mjtNum* p, int size, char* msg, size_t nmsg) {
     snprintf(msg, nmsg, "empty parameter vector");
     return 0;
   }
-  if (!(p[0] >= 1 && p[0] < 7)) {
+  if (!(p[0] >= 1 && p[0] < 8)) {
     snprintf(msg, nmsg, "unknown law kind %g (1 crush, 2 kelvin_contact, 3 maxwell, "
-             "4 standard_solid, 5 belt, 6 pulse)", p[0]);
+             "4 standard_solid, 5 belt, 6 pulse, 7 series_solid)", p[0]);
     return 0;
   }
   int kind = (int)p[0];
@@ -83,6 +84,9 @@ static int required_size(const mjtNum* p, int size, char* msg, size_t nmsg) {
     case BELT:
       need = 4;
       break;
+    case SERIES_SOLID:
+      need = 9;
+      break;
     case PULSE: {
       if (size < 7) {
         snprintf(msg, nmsg, "pulse needs at least 7 numbers, has %d", size);
@@ -107,7 +111,7 @@ static int required_size(const mjtNum* p, int size, char* msg, size_t nmsg) {
     }
     default:
       snprintf(msg, nmsg, "unknown law kind %g (1 crush, 2 kelvin_contact, 3 maxwell, "
-               "4 standard_solid, 5 belt, 6 pulse)", p[0]);
+               "4 standard_solid, 5 belt, 6 pulse, 7 series_solid)", p[0]);
       return 0;
   }
   if (size < need) {
@@ -324,6 +328,34 @@ static double pulse_accel(const mjtNum* p, double t) {
 }
 
 // element force F (>= 0 resists engagement) at deflection x, rate v (force)
+// (K, G, H) of a standard solid: F = K y - G s, c ds/dt = G y - H s (laws._solid)
+static void solid_kgh(double k1, double k2, double form, double* K, double* G, double* H) {
+  if (form == 1.0) {
+    *K = k1 + k2;
+    *G = k2;
+    *H = k2;
+  } else {
+    *K = k2;
+    *G = k2;
+    *H = k1 + k2;
+  }
+}
+
+// front (f) and rear (r) solids of a series_solid law and K_f + K_r (laws._series)
+typedef struct {
+  double kf, gf, hf, cf, kr, gr, hr, cr, ks;
+} Series;
+
+static Series series_of(const mjtNum* p) {
+  Series q;
+  solid_kgh(p[1], p[2], p[4], &q.kf, &q.gf, &q.hf);
+  solid_kgh(p[5], p[6], p[8], &q.kr, &q.gr, &q.hr);
+  q.cf = p[3];
+  q.cr = p[7];
+  q.ks = q.kf + q.kr;
+  return q;
+}
+
 static double law_force(const mjtNum* p, double x, double v, const mjtNum* state, double t) {
   int kind = (int)p[0];
   switch (kind) {
@@ -381,6 +413,11 @@ static double law_force(const mjtNum* p, double x, double v, const mjtNum* state
     }
     case PULSE:
       return p[1] * pulse_accel(p, t);
+    case SERIES_SOLID: {
+      Series q = series_of(p);
+      double y = (q.kr * x + q.gf * state[0] - q.gr * state[1]) / q.ks;
+      return q.kf * y - q.gf * state[0];
+    }
     default:
       return 0.0;  // rejected by required_size
   }
@@ -420,6 +457,25 @@ static void law_advance(const mjtNum* p, double x0, double x1, double h, mjtNum*
     if (k * (x1 - slack - s[0]) > limit) {
       s[0] = x1 - slack - limit / k;
     }
+  } else if (kind == SERIES_SOLID) {
+    // ds/dt = A s + b x, junction eliminated; trapezoidal rule, x linear over the step
+    Series q = series_of(p);
+    double a00 = (q.gf * q.gf / q.ks - q.hf) / q.cf;
+    double a01 = -q.gf * q.gr / (q.ks * q.cf);
+    double a10 = -q.gf * q.gr / (q.ks * q.cr);
+    double a11 = (q.gr * q.gr / q.ks - q.hr) / q.cr;
+    double b0 = q.gf * q.kr / (q.ks * q.cf);
+    double b1 = q.gr * q.kf / (q.ks * q.cr);
+    double hq = 0.5 * h;
+    double xm = 0.5 * (x0 + x1);
+    double r0 = s[0] + hq * (a00 * s[0] + a01 * s[1]) + h * b0 * xm;
+    double r1 = s[1] + hq * (a10 * s[0] + a11 * s[1]) + h * b1 * xm;
+    double m00 = 1.0 - hq * a00, m01 = -hq * a01, m10 = -hq * a10, m11 = 1.0 - hq * a11;
+    double det = m00 * m11 - m01 * m10;
+    double s0 = (m11 * r0 - m01 * r1) / det;
+    double s1 = (m00 * r1 - m10 * r0) / det;
+    s[0] = s0;
+    s[1] = s1;
   }
 }
 
