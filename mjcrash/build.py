@@ -21,8 +21,8 @@ import scipy.linalg
 
 from . import laws, templates
 from .model import (
-    BARRIER, SLED, AnyElement, BarrierImpact, Belt, Damper, Kelvin, Scenario, SledTest,
-    Spring, Vehicle, VehicleImpact,
+    BARRIER, SLED, AnyElement, BarrierImpact, Belt, Damper, Kelvin, Scenario, SeriesSolid,
+    SledTest, Spring, Vehicle, VehicleImpact,
 )
 from .native import ensure_plugin_loaded
 
@@ -66,6 +66,9 @@ class ElementSlot:
     stiffness: float  # tendon spring (N/m), 0 for plugin elements
     damping: float  # tendon damper (N s/m)
     deadband: tuple[float, float]  # tendon springlength
+    #: "front" / "rear": this element is that half of a massless SeriesSolid junction
+    #: (vehicle-to-vehicle, interface = "massless") whose tendon spans both vehicles
+    part: str = ""
 
     @property
     def dissipative(self) -> bool:
@@ -248,13 +251,15 @@ def build(scenario: Scenario) -> BuiltModel:
         if isinstance(scenario, BarrierImpact):
             world.add_frame().attach_body(_template("barrier.xml").body("barrier"), "barrier/", "")
 
+    massless = isinstance(scenario, VehicleImpact) and scenario.interface == "massless"
+
     # -- bodies and joints -------------------------------------------------------
     bodies: list[tuple[str, str, float, float, float, float, bool, tuple[float, float, float]]] = []
     for vehicle, sign, speed in _masses_of(scenario):
         for m in vehicle.masses:
             size = m.size or _block_size(m.mass)
             bodies.append((vehicle.name, m.name, m.mass, sign, -sign * m.x, speed, False, size))
-        if isinstance(scenario, VehicleImpact):
+        if isinstance(scenario, VehicleImpact) and not massless:
             mi = scenario.interface_mass or 0.005 * min(v.total_mass for v in scenario.vehicles)
             bodies.append((vehicle.name, INTERFACE, mi, sign, 0.0, speed, True, (0.02, 1.2, 0.3)))
     joint_names: dict[tuple[str, str], str] = {}
@@ -274,8 +279,12 @@ def build(scenario: Scenario) -> BuiltModel:
 
     # -- elements ------------------------------------------------------------------
     pending: list[tuple[str, AnyElement | None, str, dict[str, float], bool]] = []
+    junction: list[tuple[str, AnyElement]] = []  # (vehicle, front element) of a massless pair
     for vehicle, _sign, _speed in _masses_of(scenario):
         for e in vehicle.elements:
+            if massless and BARRIER in (e.front, e.rear):
+                junction.append((vehicle.name, e))
+                continue
             coefs: dict[str, float] = {}
             sgn_front, sgn_rear = (1.0, -1.0) if isinstance(e, Belt) else (-1.0, 1.0)
             for end, sgn in ((e.front, sgn_front), (e.rear, sgn_rear)):
@@ -284,13 +293,21 @@ def build(scenario: Scenario) -> BuiltModel:
                 mname = INTERFACE if end == BARRIER else end
                 coefs[joint_names[(vehicle.name, mname)]] = sgn
             pending.append((vehicle.name, e, f"{vehicle.name}/{e.name}", coefs, _is_plugin(e)))
-    if isinstance(scenario, VehicleImpact):
+    if massless:
+        (na, ea), (nb, eb) = junction
+        pair = SeriesSolid(
+            "junction", BARRIER, ea.rear, k1_front=ea.k1, k2_front=ea.k2, c_front=ea.c,  # type: ignore[union-attr]
+            form_front=ea.form, k1_rear=eb.k1, k2_rear=eb.k2, c_rear=eb.c,  # type: ignore[union-attr]
+            form_rear=eb.form)  # type: ignore[union-attr]
+        coefs = {joint_names[(na, ea.rear)]: 1.0, joint_names[(nb, eb.rear)]: 1.0}
+        pending.append(("", pair, "junction", coefs, True))
+    elif isinstance(scenario, VehicleImpact):
         va, vb = scenario.vehicles
         coefs = {joint_names[(va.name, INTERFACE)]: 1.0, joint_names[(vb.name, INTERFACE)]: 1.0}
         pending.append(("", None, "interface_contact", coefs, False))
 
     k_contact = 0.0
-    if isinstance(scenario, VehicleImpact):
+    if isinstance(scenario, VehicleImpact) and not massless:
         k_front = max(e.max_stiffness() for v in scenario.vehicles for e in v.ends(BARRIER))
         k_contact = scenario.interface_stiffness or 20.0 * k_front
 
@@ -373,12 +390,19 @@ def build(scenario: Scenario) -> BuiltModel:
             aid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, full)
             sadr = int(model.plugin_stateadr[model.actuator_plugin[aid]])
             params = laws.pack(e)  # type: ignore[arg-type]
-        element_slots.append(ElementSlot(
-            vehicle=vname, element=e, name=e.name if e is not None else "interface_contact",
+        common = dict(
             tendon=tid, actuator=aid, coef=coef, params=params, state_adr=sadr,
             stiffness=float(model.tendon_stiffness[tid]), damping=float(model.tendon_damping[tid]),
             deadband=(float(model.tendon_lengthspring[tid][0]), float(model.tendon_lengthspring[tid][1])),
-        ))
+        )
+        if isinstance(e, SeriesSolid) and full == "junction":
+            for (jv, je), part in zip(junction, ("front", "rear")):
+                element_slots.append(ElementSlot(vehicle=jv, element=je, name=je.name,  # type: ignore[arg-type]
+                                                 part=part, **common))  # type: ignore[arg-type]
+            continue
+        element_slots.append(ElementSlot(
+            vehicle=vname, element=e, name=e.name if e is not None else "interface_contact",
+            **common))  # type: ignore[arg-type]
     pulse_slots = []
     for aname, mname, params in pulse_specs:
         aid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, aname)

@@ -346,11 +346,11 @@ def series_elastic_energy(p: np.ndarray, x: np.ndarray, s_front: np.ndarray,
                           s_rear: np.ndarray) -> np.ndarray:
     """Recoverable energy (J) of a series_solid law: both solids' springs."""
     y = series_junction(p, x, s_front, s_rear)
-    return (_solid_energy(p[1], p[2], p[4], y, np.asarray(s_front))
-            + _solid_energy(p[5], p[6], p[8], np.asarray(x) - y, np.asarray(s_rear)))
+    return (solid_energy(p[1], p[2], p[4], y, np.asarray(s_front))
+            + solid_energy(p[5], p[6], p[8], np.asarray(x) - y, np.asarray(s_rear)))
 
 
-def _solid_energy(k1: float, k2: float, form: float, y: np.ndarray, s: np.ndarray) -> np.ndarray:
+def solid_energy(k1: float, k2: float, form: float, y: np.ndarray, s: np.ndarray) -> np.ndarray:
     if form == 1.0:
         return 0.5 * k1 * y ** 2 + 0.5 * k2 * (y - s) ** 2
     return 0.5 * k2 * (y - s) ** 2 + 0.5 * k1 * s ** 2

@@ -677,6 +677,11 @@ class VehicleImpact(Scenario):
     interfaces meet through a one-sided contact spring ``interface_stiffness`` (N/m,
     default 20 x the stiffest element ending on them), so the two fronts load in
     series. Speeds are along each vehicle's own forward axis (vehicle b faces a).
+
+    interface = "massless": the two fronts are joined without any interface body: each
+    vehicle's one front element, a bilateral :class:`StandardSolid`, becomes half of a
+    :class:`SeriesSolid` whose junction carries one force (no interface mode, no
+    saw-tooth; bonded, as the closed forms are).
     """
 
     vehicle_a: Vehicle | None = None
@@ -685,6 +690,7 @@ class VehicleImpact(Scenario):
     speed_b: float = 0.0
     interface_mass: float | None = None
     interface_stiffness: float | None = None
+    interface: Literal["contact", "massless"] = "contact"
     kind: ClassVar[str] = "vehicle_to_vehicle"
 
     def __post_init__(self) -> None:
@@ -709,6 +715,22 @@ class VehicleImpact(Scenario):
         for attr in ("interface_mass", "interface_stiffness"):
             if getattr(self, attr) is not None:
                 object.__setattr__(self, attr, _positive(o, attr, getattr(self, attr)))
+        if self.interface not in ("contact", "massless"):
+            _fail(o, "interface", self.interface, "must be 'contact' or 'massless'")
+        if self.interface == "massless":
+            for attr in ("interface_mass", "interface_stiffness"):
+                if getattr(self, attr) is not None:
+                    _fail(o, attr, getattr(self, attr),
+                          "has no meaning with interface = 'massless' (no interface body)")
+            for attr in ("vehicle_a", "vehicle_b"):
+                v = getattr(self, attr)
+                front = v.ends(BARRIER)
+                if len(front) != 1 or not isinstance(front[0], StandardSolid) or \
+                        front[0].contact or front[0].front != BARRIER:
+                    _fail(o, attr, v.name,
+                          "interface = 'massless' needs exactly one element on 'barrier' per "
+                          "vehicle, a bilateral StandardSolid with front = 'barrier' (found "
+                          f"{[e.name + ':' + e.kind for e in front]})")
 
     @property
     def vehicles(self) -> tuple[Vehicle, ...]:

@@ -223,6 +223,7 @@ FIELDS: Mapping[type, Mapping[str, Field]] = MappingProxyType({
     VehicleImpact: MappingProxyType({
         **_RUN, "speed_a": _q("velocity"), "speed_b": _q("velocity"),
         "interface_mass": _q("mass"), "interface_stiffness": _q("stiffness"),
+        "interface": _TEXT,
     }),
     SledTest: MappingProxyType({**_RUN, "speed": _q("velocity")}),
     # 3D scenes (mjcrash.planar)

@@ -26,7 +26,7 @@ import mujoco.batch
 import numpy as np
 
 from . import laws
-from .build import BuiltModel, ElementSlot, build
+from .build import INTERFACE, BuiltModel, ElementSlot, build
 from .model import Scenario, SledTest
 from .result import Result, channel_name
 
@@ -138,6 +138,23 @@ def element_elastic(slot: ElementSlot, x: np.ndarray, state: np.ndarray) -> np.n
     return 0.5 * slot.stiffness * excess ** 2
 
 
+def _junction_part(built: BuiltModel, slot: ElementSlot, x_total: np.ndarray,
+                   state: np.ndarray, qpos: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Deflection (m) and elastic energy (J) of one half of a massless junction, and
+    the displacement (m) of the junction in that vehicle's frame (its front)."""
+    p = slot.params
+    assert p is not None
+    y_front = laws.series_junction(p, x_total, state[:, 0], state[:, 1])
+    if slot.part == "front":
+        y, s, law = y_front, state[:, 0], (p[1], p[2], p[4])
+    else:
+        y, s, law = x_total - y_front, state[:, 1], (p[5], p[6], p[8])
+    rear = next(m for m in built.masses
+                if m.vehicle == slot.vehicle and m.name == slot.element.rear)  # type: ignore[union-attr]
+    return y, laws.solid_energy(*law, y, s), qpos[:, rear.dof] - y
+
+
 def _trapezoid_cumulative(power: np.ndarray, h: float) -> np.ndarray:
     """[n] integral of power sampled every h, from 0 (trapezoid rule)."""
     out = np.zeros(len(power))
@@ -209,8 +226,13 @@ def reduce(built: BuiltModel, steps: Steps, *,
         xdot = vbar @ slot.coef
         state = (steps.plugin_state[:, slot.state_adr:slot.state_adr + laws.NSTATE]
                  if slot.state_adr >= 0 else np.zeros((nstep + 1, laws.NSTATE)))
-        work = _trapezoid_cumulative(f * xdot, h)
-        elastic = element_elastic(slot, x, state)
+        if slot.part:  # one half of a massless junction: its own deflection and energy
+            x, elastic, front = _junction_part(built, slot, x, state, qpos)
+            work = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(x))])
+            channels[channel_name(slot.vehicle, f"{INTERFACE}/x")] = front[sample]
+        else:
+            work = _trapezoid_cumulative(f * xdot, h)
+            elastic = element_elastic(slot, x, state)
         absorbed = work - elastic if slot.dissipative else np.zeros_like(work)
         elastic_total += elastic
         absorbed_total += absorbed

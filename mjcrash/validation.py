@@ -1489,6 +1489,13 @@ def _two_hybrid_scene(interface_mass: float, rate: float = 100_000.0) -> Vehicle
                          output_rate=rate)
 
 
+def _two_hybrid_scene_massless() -> VehicleImpact:
+    """Table 5.1's two vehicles joined through a massless junction (bonded)."""
+    base = _two_hybrid_scene(5 * LB)
+    return dataclasses.replace(base, interface="massless", interface_mass=None,
+                               interface_stiffness=None, output_rate=10_000.0)
+
+
 def case_two_hybrid() -> tuple[Case, dict]:
     from .pulse import cfc_filter
 
@@ -1551,6 +1558,22 @@ def case_two_hybrid() -> tuple[Case, dict]:
             -f2 * float(np.min(ch_s.a)) / G0, "34"),
         info("mjcrash SeriesSolid: max |a - exact chain| / peak (no saw-tooth)", "-",
              float(np.max(np.abs(a_s - ch_s.a)) / -np.min(ch_s.a)), 0.0),
+    ]
+    # and on the two vehicles themselves: VehicleImpact with interface = "massless"
+    rm = run(_two_hybrid_scene_massless())
+    ch_m = chain.response(rm.time)
+    b1, b2 = rm["m1/body/a"], -rm["m2/body/a"]
+    k1_, k2_ = int(np.argmin(b1)), int(np.argmax(b2))
+    rows += [
+        mag("two vehicles, massless junction: m1 peak", "g", b1[k1_] / G0,
+            f1 * float(np.min(ch_m.a)) / G0, "-17", "vs the exact chain"),
+        mag("two vehicles, massless junction: m2 peak", "g", b2[k2_] / G0,
+            -f2 * float(np.min(ch_m.a)) / G0, "34"),
+        tim("two vehicles, massless junction: time of the m2 peak", rm.time[k2_] / MS,
+            _argmin_time(lambda q: chain.response(q).a, rm.time, int(np.argmin(ch_m.a))) / MS,
+            _sample_ms(rm), "45"),
+        info("two vehicles, massless junction: max |a2 - chain| / peak (no saw-tooth)", "-",
+             float(np.max(np.abs(b2 + f2 * ch_m.a)) / (-f2 * np.min(ch_m.a))), 0.0),
     ]
     data = {"eff": (re, ref), "chain": (tc, ch), "factors": (f1, f2), "iface": {}}
     ka, kb = (TWO_HYBRID_M1[0] + TWO_HYBRID_M1[1]), (TWO_HYBRID_M2[0] + TWO_HYBRID_M2[1])
@@ -1636,7 +1659,9 @@ def case_two_hybrid() -> tuple[Case, dict]:
         "/ (k1a + k2a + k1b + k2b), F = (k1a + k2a) y - k2a s_a, with the two damper strokes "
         "as the plugin's two states (c_a s_a' = k2a (y - s_a), c_b s_b' = k2b (x - y - s_b)). "
         "On the effective mass it follows the exact chain (`SeriesHybridChain`, modal) with "
-        "no ripple; the rows above enforce it."),
+        "no ripple, and so do the two vehicles themselves with `VehicleImpact(interface="
+        "'massless')`, each pulse the chain's times its mass reduction factor; the rows "
+        "above enforce both."),
     )
     setup = ("Table 5.1: m1 = 6 klb at 60 mph with structure (k = 3, 6 klb/in, c = 0.08), "
              "m2 = 3 klb at rest with (6, 12, 0.1), both hybrid #1. Enforced: the one-hybrid "

@@ -100,6 +100,12 @@ def test_scenario_rules() -> None:
                       speed_a=-1.0, speed_b=0.5)
     with pytest.raises(ValueError, match=r"the two vehicles need different names"):
         VehicleImpact(vehicle_a=car(), vehicle_b=car(), speed_a=1.0)
+    other = Vehicle("b", car().masses, car().elements)
+    with pytest.raises(ValueError, match=r"interface = 'massless' needs exactly one element "
+                                         r"on 'barrier' per vehicle, a bilateral StandardSolid"):
+        VehicleImpact(vehicle_a=car(), vehicle_b=other, speed_a=1.0, interface="massless")
+    with pytest.raises(ValueError, match=r"interface = 'glued': must be 'contact' or 'massless'"):
+        VehicleImpact(vehicle_a=car(), vehicle_b=other, speed_a=1.0, interface="glued")
     with pytest.raises(ValueError, match=r"use 'sled'"):
         SledTest(occupant=car(), pulse=HalfSinePulse(peak=1.0, duration=0.1))
     occ = Vehicle("occ", (Mass("torso", 70.0),), (Belt("belt", "torso", "sled", k=1e5),))

@@ -288,3 +288,36 @@ def test_series_solid_massless_chain_against_closed_form(seed) -> None:
     assert np.max(np.abs(acc - ref.a)) < 5e-3 * np.max(np.abs(ref.a)), "deceleration history"
     assert abs(r.time[np.argmax(-acc)] - r.time[np.argmax(-ref.a)]) <= dt, "time of peak"
     assert r.energy_error < 1e-3, "energy ledger"
+
+
+def test_massless_vehicle_to_vehicle_junction_is_the_exact_chain() -> None:
+    """Huang Table 5.1 on the two vehicles themselves: with interface = "massless" the
+    two hybrid structures meet through SeriesSolid's junction, so each vehicle's pulse is
+    the exact chain's relative pulse times its mass reduction factor, with no ripple."""
+    from mjcrash.model import StandardSolid
+    from mjcrash.units import INCH, KLB, LBF, MPH
+    from mjcrash.validation import SeriesHybridChain
+
+    k = c = 1000 * LBF / INCH
+
+    def car(name: str, m: float, k1: float, k2: float, cc: float) -> Vehicle:
+        return Vehicle(name, (Mass("body", m),),
+                       (StandardSolid("front", "barrier", "body", k1=k1, k2=k2, c=cc),))
+
+    m1, m2, v = 6 * KLB, 3 * KLB, 60 * MPH
+    s1, s2 = (3 * k, 6 * k, 0.08 * c), (6 * k, 12 * k, 0.1 * c)
+    sc = VehicleImpact(vehicle_a=car("m1", m1, *s1), vehicle_b=car("m2", m2, *s2),
+                       speed_a=v, interface="massless", duration=0.12, timestep=1e-5)
+    r = simulate(sc)
+    me = m1 * m2 / (m1 + m2)
+    ref = SeriesHybridChain(mass=me, first=s1, second=s2, speed=v).response(r.time)
+    a1, a2 = r["m1/body/a"], -r["m2/body/a"]  # m2's own frame faces m1
+    peak = np.max(np.abs(ref.a))
+    assert np.max(np.abs(a1 - m2 / (m1 + m2) * ref.a)) < 5e-3 * peak, "m1 pulse"
+    assert np.max(np.abs(a2 + m1 / (m1 + m2) * ref.a)) < 5e-3 * peak, "m2 pulse"
+    p = m1 * r["m1/body/v"] - m2 * r["m2/body/v"]
+    assert np.allclose(p, p[0], rtol=1e-12), "momentum"
+    crush = r["m1/front/deflection"] + r["m2/front/deflection"]
+    assert np.allclose(crush, r["m1/body/x"] + r["m2/body/x"], atol=1e-12), \
+        "the two halves add up to the mutual crush"
+    assert r.energy_error < 1e-3
