@@ -8,14 +8,15 @@ velocity (the vehicle's centre-of-mass speed away from the barrier at the end) a
 coefficient of restitution e = rebound / impact speed; ESW = V^2 / (2 C); the energy
 absorbed by each element. A vehicle-to-vehicle run adds the closing speed, the
 mutual crush (largest approach of the two reference masses), its time and the
-restitution of the relative motion. A sled test gives the occupant's peak ground-frame
+restitution of the relative motion (its vehicles' own restitution and ESW are None:
+they are barrier-test notions). A sled test gives the occupant's peak ground-frame
 deceleration, its time and the largest forward excursion relative to the sled.
 Values are taken at the sample instants (times within one output sample).
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
@@ -135,8 +136,12 @@ def metrics(result: Result) -> Metrics:
         return Metrics(vehicles=(vehicle_metrics(result, sc.vehicle, sc.speed),), **common)
     if isinstance(sc, VehicleImpact):
         va, vb = sc.vehicles
+        # a vehicle's own restitution and ESW are barrier-test notions: in a collision
+        # the relative restitution and the mutual crush below are the meaningful ones
         vms = tuple(
-            vehicle_metrics(result, veh, speed, front=result[f"{veh.name}/{INTERFACE}/x"])
+            replace(vehicle_metrics(result, veh, speed,
+                                    front=result[f"{veh.name}/{INTERFACE}/x"]),
+                    restitution=None, esw=None)
             for veh, speed in ((va, sc.speed_a), (vb, sc.speed_b)))
         approach = result[f"{va.name}/{va.reference}/x"] + result[f"{vb.name}/{vb.reference}/x"]
         i = int(np.argmax(approach))
