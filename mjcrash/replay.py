@@ -1154,6 +1154,20 @@ def _series(rec: rr.RecordingStream, path: str, times: rr.TimeColumn, values: np
                      columns=rr.Scalars.columns(scalars=np.asarray(values, np.float64)))
 
 
+def _log_crush_profile(rec: rr.RecordingStream, result: Result, vehicle: str,
+                       path_y: np.ndarray, crush_mm: np.ndarray) -> None:
+    """The crush across the front (mm, one bar per load path at its lateral position,
+    right to left) at every 3D frame, for the bar-chart view."""
+    gap = float(np.min(np.diff(path_y))) if len(path_y) > 1 else 1.0
+    widths = np.full(len(path_y), 0.9 * abs(gap), dtype=np.float32)
+    for k in frame_indices(result):
+        ns = int(np.round(float(result.time[k]) * 1e9))
+        rec.set_time(TIMELINE, duration=np.timedelta64(ns, "ns"))
+        rec.log(f"plots/crush_profile/{vehicle}",
+                rr.BarChart(np.asarray(crush_mm[k], float), abscissa=path_y, widths=widths))
+    rec.reset_time()
+
+
 def _log_plots(rec: rr.RecordingStream, result: Result, cfc: CfcFilter | None,
                mass_colors: dict[str, dict[str, tuple[int, int, int]]]) -> None:
     sc = result.scenario
@@ -1193,6 +1207,7 @@ def _log_plots(rec: rr.RecordingStream, result: Result, cfc: CfcFilter | None,
                 label = f"{v.name}/path{i}" if several else f"path{i}"
                 _series(rec, f"plots/crush/{v.name}/path{i}", times, crush[:, i] * mm, label,
                         _PATH_COLORS[i % len(_PATH_COLORS)], 2.0)
+            _log_crush_profile(rec, result, v.name, np.asarray(v3.path_y), crush * mm)
         for group in crush_groups(result, v):
             e = group[0]
             names = " + ".join(x.name for x in group)
@@ -1524,6 +1539,9 @@ def blueprint(result: Result, *, cfc60_available: bool | None = None) -> rrb.Blu
             # crush and force have a series per element: names on hover, not a legend
             plot_legend=rrb.PlotLegend(corner=corners[key],
                                        visible=key not in ("crush", "force"))))
+    if is_planar(sc):
+        panels.append(rrb.BarChartView(origin="/plots/crush_profile",
+                                       name="Crush profile across the front (mm)"))
     log_columns = rrb.TextLogColumns(text_log_columns=[
         rrb.components.TextLogColumn(kind="EntityPath", visible=False),
         rrb.components.TextLogColumn(kind="LogLevel", visible=False),

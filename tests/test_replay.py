@@ -554,3 +554,18 @@ def test_serve_binds_localhost_only(strict_home, tmp_path):
     assert not _bound_addresses(port) and not _bound_addresses(grpc)  # the binary is gone too
     assert not Path(served.folder.name).exists()
     assert os.environ["HOME"] == str(strict_home)
+
+
+def test_3d_replay_has_the_crush_profile_bar_chart(tmp_path):
+    from mjcrash import scenes
+    from mjcrash.simulate import simulate
+
+    result = simulate(scenes.load("pole_offset_32kph"))
+    path = replay.write_rrd(result, tmp_path / "pole.rrd")
+    assert "/plots/crush_profile/car" in entity_paths(path)
+    views = _views(path)
+    assert any(kind == "BarChart" and origin == "/plots/crush_profile" for kind, origin, _ in views), views
+    batches = [c.to_record_batch() for c in RrdReader(path).store().stream().filter(
+        content="/plots/crush_profile/car", has_timeline=replay.TIMELINE)]
+    rows = sum(b.num_rows for b in batches)
+    assert rows == len(replay.frame_indices(result)), "one crush profile per 3D frame"
