@@ -55,7 +55,9 @@ def summary_text(result, m) -> str:
             f"  {v.vehicle} (reference mass '{v.reference_mass}'), impact "
             f"{_fmt(v.impact_speed, 1 / 3.6, 'km/h')}",
             f"    peak deceleration {_fmt(v.peak_deceleration, G0, 'g')} at "
-            f"{_fmt(v.peak_deceleration_time, 1e-3, 'ms')}",
+            f"{_fmt(v.peak_deceleration_time, 1e-3, 'ms')} (CFC 60: "
+            f"{_fmt(v.peak_deceleration_cfc60, G0, 'g')} at "
+            f"{_fmt(v.peak_deceleration_cfc60_time, 1e-3, 'ms')})",
             f"    dynamic crush     {_fmt(v.dynamic_crush, 1e-3, 'mm')} at "
             f"{_fmt(v.dynamic_crush_time, 1e-3, 'ms')}",
             f"    delta-V {_fmt(v.delta_v, 1 / 3.6, 'km/h')}, rebound "

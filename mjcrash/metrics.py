@@ -1,7 +1,8 @@
 """Crash-pulse metrics of a Result (pure functions; SI in, SI out).
 
 Per vehicle, from its reference mass (the occupant compartment):
-peak deceleration and its time; dynamic crush C (largest displacement of the
+peak deceleration and its time (raw, and filtered CFC 60 as SAE J211 asks of vehicle
+structure pulses); dynamic crush C (largest displacement of the
 reference mass toward the barrier, i.e. relative to the vehicle's front end) and its
 time t_m; delta-V (impact speed minus final speed of the reference mass); rebound
 velocity (the vehicle's centre-of-mass speed away from the barrier at the end) and the
@@ -43,6 +44,10 @@ class VehicleMetrics:
     esw: float | None
     separation_time: float | None
     absorbed_energy: dict[str, float] = field(default_factory=dict)
+    #: peak of the reference mass's deceleration filtered SAE J211 CFC 60 (the class of
+    #: vehicle structure pulses), and its time; None if the output rate is below 600 Hz
+    peak_deceleration_cfc60: float | None = None
+    peak_deceleration_cfc60_time: float | None = None
 
 
 @dataclass(frozen=True)
@@ -104,6 +109,18 @@ def vehicle_metrics(result: Result, vehicle: Vehicle, impact_speed: float,
     c = float(crush[i_crush])
     absorbed = {e.name: float(result[f"{vehicle.name}/{e.name}/absorbed"][-1])
                 for e in vehicle.elements}
+    peak60 = time60 = None
+    rate = result.scenario.output_rate
+    if rate >= 600.0:
+        from .pulse import cfc_filter
+
+        try:
+            a60 = cfc_filter(a, rate, 60)
+        except ValueError:  # a record too short for the filter's padding
+            a60 = None
+        if a60 is not None:
+            j = int(np.argmax(-a60))
+            peak60, time60 = float(-a60[j]), float(t[j])
     return VehicleMetrics(
         vehicle=vehicle.name, reference_mass=ref, impact_speed=impact_speed,
         peak_deceleration=float(-a[i_peak]), peak_deceleration_time=float(t[i_peak]),
@@ -114,6 +131,7 @@ def vehicle_metrics(result: Result, vehicle: Vehicle, impact_speed: float,
         esw=impact_speed ** 2 / (2.0 * c) if c > 0 and impact_speed > 0 else None,
         separation_time=_separation(result, vehicle, i_crush),
         absorbed_energy=absorbed,
+        peak_deceleration_cfc60=peak60, peak_deceleration_cfc60_time=time60,
     )
 
 

@@ -24,6 +24,12 @@ def test_crush_barrier_metrics_closed_form() -> None:
     assert vm.dynamic_crush == pytest.approx(v / w, rel=5e-3), "C = V / omega"
     assert abs(vm.dynamic_crush_time - math.pi / (2 * w)) <= dt, "t_m = pi / (2 omega)"
     assert vm.peak_deceleration == pytest.approx(v * w, rel=5e-3), "A = V omega"
+    # a 4.5 Hz pulse passes CFC 60 (corner 100 Hz) unchanged to well under 1 %
+    assert vm.peak_deceleration_cfc60 == pytest.approx(vm.peak_deceleration, rel=5e-3), \
+        "CFC 60 peak of a smooth pulse"
+    # the pulse has a kink at its peak (the stiffer unloading starts there), which the
+    # 100 Hz filter rounds off, moving the peak by a fraction of its 1.6 ms rise time
+    assert abs(vm.peak_deceleration_cfc60_time - vm.peak_deceleration_time) <= 1e-3
     e = math.sqrt(k / ku)
     assert vm.restitution == pytest.approx(e, rel=5e-3), "e = sqrt(k / k_u)"
     assert vm.rebound_velocity == pytest.approx(e * v, rel=5e-3)
