@@ -152,6 +152,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     result, m = write_run(scenario, Path(args.out))
     print(summary_text(result, m))
     print(f"  wrote {args.out}/summary.json, channels.parquet, model.xml")
+    if getattr(args, "isomme", None):
+        from .testdata import result_to_isomme
+
+        folder = result_to_isomme(result, args.isomme)
+        print(f"  ISO-MME test: {folder}")
     _view(result, args)
     return 0
 
@@ -280,6 +285,8 @@ def parser() -> argparse.ArgumentParser:
                                    "write summary.json, channels.parquet and model.xml to --out.")
     r.add_argument("scene", help="scene file (.toml) or built-in scene name (see `mjcrash scenes`)")
     r.add_argument("--out", default="out", help="output folder (default: out)")
+    r.add_argument("--isomme", metavar="DIR",
+                   help="also export the channels as an ISO-MME (ISO/TS 13499) test folder")
     _viewer_flags(r, "write the 3D replay (rerun recording) to FILE.rrd")
     r.set_defaults(func=_cmd_run)
     d = sub.add_parser("demo", help=f"run the default scene ({DEMO_SCENE})",

@@ -97,3 +97,16 @@ def test_validate_command(tmp_path, capsys) -> None:
     assert cli.main(["validate", "--out", str(tmp_path / "v"), "--no-plots"]) == 0
     assert "all checks pass" in capsys.readouterr().out
     assert (tmp_path / "v" / "validation.md").is_file()
+
+
+def test_run_exports_isomme(tmp_path, capsys) -> None:
+    from mjcrash.testdata import read_isomme
+
+    iso = tmp_path / "iso"
+    assert cli.main(["run", "sedan_barrier_14mph", "--out", str(tmp_path / "r"),
+                     "--isomme", str(iso)]) == 0
+    test = read_isomme(iso)
+    r = Result.load(tmp_path / "r" / "channels.parquet")
+    accel = [c for c in test.channels if c.code[12:14] == "AC"]
+    assert accel, "an acceleration channel is exported"
+    assert max(abs(c.values).max() for c in accel) == pytest.approx(abs(r["sedan/body/a"]).max())
