@@ -63,7 +63,7 @@ def summary_text(result, m) -> str:
             f"    delta-V {_fmt(v.delta_v, 1 / 3.6, 'km/h')}, rebound "
             f"{_fmt(v.rebound_velocity, 1 / 3.6, 'km/h')}, restitution "
             f"{'-' if v.restitution is None else f'{v.restitution:.3f}'}, "
-            f"ESW {_fmt(v.esw, G0, 'g')}",
+            f"ESW {_fmt(v.esw, G0, 'g')}, OLC {_fmt(v.olc, G0, 'g')}",
             "    separation " + (_fmt(v.separation_time, 1e-3, 'ms') if v.separation_time
                                  is not None else "not reached (still in contact at the end)"),
         ]

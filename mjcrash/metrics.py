@@ -2,7 +2,7 @@
 
 Per vehicle, from its reference mass (the occupant compartment):
 peak deceleration and its time (raw, and filtered CFC 60 as SAE J211 asks of vehicle
-structure pulses); dynamic crush C (largest displacement of the
+structure pulses); the occupant load criterion OLC of its velocity; dynamic crush C (largest displacement of the
 reference mass toward the barrier, i.e. relative to the vehicle's front end) and its
 time t_m; delta-V (impact speed minus final speed of the reference mass); rebound
 velocity (the vehicle's centre-of-mass speed away from the barrier at the end) and the
@@ -48,6 +48,9 @@ class VehicleMetrics:
     #: vehicle structure pulses), and its time; None if the output rate is below 600 Hz
     peak_deceleration_cfc60: float | None = None
     peak_deceleration_cfc60_time: float | None = None
+    #: occupant load criterion (m/s^2) of the reference mass's velocity: 65 mm free
+    #: flight, then 235 mm of ideal restraint; None where the run does not complete it
+    olc: float | None = None
 
 
 @dataclass(frozen=True)
@@ -121,6 +124,14 @@ def vehicle_metrics(result: Result, vehicle: Vehicle, impact_speed: float,
         if a60 is not None:
             j = int(np.argmax(-a60))
             peak60, time60 = float(-a60[j]), float(t[j])
+    olc_value = None
+    if impact_speed > 0:
+        from .pulse import olc
+
+        try:
+            olc_value = float(olc(v, rate).value)
+        except ValueError:  # the virtual occupant's 300 mm are not used up in the run
+            olc_value = None
     return VehicleMetrics(
         vehicle=vehicle.name, reference_mass=ref, impact_speed=impact_speed,
         peak_deceleration=float(-a[i_peak]), peak_deceleration_time=float(t[i_peak]),
@@ -132,6 +143,7 @@ def vehicle_metrics(result: Result, vehicle: Vehicle, impact_speed: float,
         separation_time=_separation(result, vehicle, i_crush),
         absorbed_energy=absorbed,
         peak_deceleration_cfc60=peak60, peak_deceleration_cfc60_time=time60,
+        olc=olc_value,
     )
 
 

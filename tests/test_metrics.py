@@ -72,3 +72,19 @@ def test_sled_metrics_tesw_closed_form() -> None:
     assert abs(mt.occupant_peak_time - t[i]) <= 1e-4
     # the book's Table 4.4: 33.7 g at 75 ms
     assert mt.occupant_peak_deceleration / 9.80665 == pytest.approx(33.7, abs=0.05)
+
+
+def test_olc_of_a_constant_deceleration_pulse() -> None:
+    """A vehicle stopping at a constant A: the virtual occupant flies 65 mm free (t1 =
+    sqrt(0.13 / A)), then needs D - A = (A t1)^2 / (2 * 0.235) to stop relative to the
+    vehicle within 235 mm, so OLC = A (1 + 0.13 / 0.47) while the vehicle still brakes."""
+    m, v, a = 1200.0, 27.0, 20 * 9.80665
+    force = m * a
+    table = ((0.0, 0.0), (1e-4, force), (3.0, force))  # a flat crush force after 0.1 mm
+    car = Vehicle("car", (Mass("body", m),),
+                  (Crush("front", "barrier", "body", loading=table, unloading_stiffness=1e10),))
+    r = simulate(BarrierImpact(vehicle=car, speed=v, duration=0.16, timestep=1e-5))
+    vm = metrics(r).vehicles[0]
+    t1 = math.sqrt(0.13 / a)
+    assert t1 * (1 + a / (a * 0.13 / 0.47)) < v / a, "the vehicle still brakes at t2"
+    assert vm.olc == pytest.approx(a * (1 + 0.13 / 0.47), rel=5e-3), "OLC = 1.277 A"
