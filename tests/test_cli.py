@@ -110,3 +110,14 @@ def test_run_exports_isomme(tmp_path, capsys) -> None:
     accel = [c for c in test.channels if c.code[12:14] == "AC"]
     assert accel, "an acceleration channel is exported"
     assert max(abs(c.values).max() for c in accel) == pytest.approx(abs(r["sedan/body/a"]).max())
+
+
+def test_package_level_names() -> None:
+    import mjcrash
+
+    sc = mjcrash.load_scene(scenes.path("sedan_barrier_14mph"))
+    m = mjcrash.pulse_metrics(mjcrash.run_scene(sc))
+    assert m.vehicles[0].dynamic_crush == pytest.approx(0.3064, abs=2e-4)
+    assert isinstance(sc, mjcrash.BarrierImpact)
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        mjcrash.nope  # noqa: B018
