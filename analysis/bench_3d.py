@@ -44,7 +44,7 @@ import numpy as np
 
 import mjcrash
 from mjcrash import scenes
-from mjcrash.build import build
+from mjcrash.build import build, without_crush_actuators
 from mjcrash.build3d import BuiltModel3D
 from mjcrash.simulate import nsteps, simulate
 from mjcrash.simulate3d import record3d, run3d
@@ -58,15 +58,7 @@ LIMIT_S = 0.2  # a 200 ms run's simulation must take at most this
 
 def bare_model(built: BuiltModel3D) -> mujoco.MjModel:
     """The built model without its crush actuators (and their plugin instances)."""
-    spec = built.spec.copy()
-    for act in list(spec.actuators):
-        if act.plugin.plugin_name:
-            spec.delete(act)
-    for plugin in list(spec.plugins):
-        spec.delete(plugin)
-    model = spec.compile()
-    assert model.nplugin == 0 and model.opt.timestep == built.model.opt.timestep
-    return model
+    return without_crush_actuators(built)  # type: ignore[arg-type]
 
 
 def stepper(model: mujoco.MjModel, n: int) -> Callable[[], None]:

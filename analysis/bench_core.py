@@ -67,7 +67,7 @@ from scipy.integrate import solve_ivp
 
 import mjcrash
 from mjcrash import scenes
-from mjcrash.build import BuiltModel, build
+from mjcrash.build import BuiltModel, build, without_crush_actuators
 from mjcrash.metrics import metrics
 from mjcrash.model import Belt, Crush, Kelvin, Scenario
 from mjcrash.simulate import RECORD, nsteps, run, simulate
@@ -341,14 +341,8 @@ def scipy_run(p: Frontal) -> IvpRun:
 
 def limit_model(sc: Scenario) -> mujoco.MjModel:
     """The scene's model without its plugin actuators (and their plugin instances)."""
-    spec = build(sc).spec
-    for act in list(spec.actuators):
-        if act.plugin.plugin_name:
-            spec.delete(act)
-    for plugin in list(spec.plugins):
-        spec.delete(plugin)
-    model = spec.compile()
-    assert model.nu == 0 and model.nplugin == 0
+    model = without_crush_actuators(build(sc))
+    assert model.nu == 0
     return model
 
 

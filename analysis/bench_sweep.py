@@ -36,7 +36,7 @@ import mujoco
 import mujoco.batch
 
 from mjcrash import scenes, sweep
-from mjcrash.build import build
+from mjcrash.build import build, without_crush_actuators
 from mjcrash.units import KPH
 
 REPORT = Path(__file__).resolve().parent / "report" / "bench_sweep.md"
@@ -45,14 +45,7 @@ REPORT = Path(__file__).resolve().parent / "report" / "bench_sweep.md"
 def bare_model(sc) -> tuple[mujoco.MjModel, int]:
     """The scene's model without plugin actuators, and the steps of one case."""
     built = build(sc)
-    spec = built.spec
-    for act in list(spec.actuators):
-        if act.plugin.plugin_name:
-            spec.delete(act)
-    for plugin in list(spec.plugins):
-        spec.delete(plugin)
-    nstep = int(round(sc.duration / built.timestep))
-    return spec.compile(), nstep
+    return without_crush_actuators(built), int(round(sc.duration / built.timestep))
 
 
 def bare_rate(model: mujoco.MjModel, nstep: int, repeats: int = 7) -> float:

@@ -413,6 +413,21 @@ def build(scenario: Scenario) -> BuiltModel:
         masses=tuple(mass_slots), elements=tuple(element_slots), pulses=tuple(pulse_slots))
 
 
+def without_crush_actuators(built: BuiltModel) -> mujoco.MjModel:
+    """The built model with its plugin actuators (and their plugin instances) removed,
+    everything else as it is: bare MuJoCo's rate on the same model, the limit the
+    benchmarks compare against. 1-D and 3D built models alike."""
+    spec = built.spec.copy()
+    for act in list(spec.actuators):
+        if act.plugin.plugin_name:
+            spec.delete(act)
+    for plugin in list(spec.plugins):
+        spec.delete(plugin)
+    model = spec.compile()
+    assert model.nplugin == 0 and model.opt.timestep == built.model.opt.timestep
+    return model
+
+
 def _add_plugin_actuator(spec: mujoco.MjSpec, name: str, trntype: mujoco.mjtTrn,
                          target: str, params: np.ndarray) -> None:
     spec.activate_plugin(laws.PLUGIN_NAME)

@@ -18,7 +18,7 @@ integration step. The recorded steps are reduced to the output rate:
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -136,6 +136,26 @@ def element_elastic(slot: ElementSlot, x: np.ndarray, state: np.ndarray) -> np.n
     lo, hi = slot.deadband
     excess = np.where(x > hi, x - hi, 0.0) + np.where(x < lo, x - lo, 0.0)
     return 0.5 * slot.stiffness * excess ** 2
+
+
+def check_energy(kind: str, balance: np.ndarray, reference: float, h: float,
+                 omega_max: float, tolerance: float, *, what: str,
+                 detail: Callable[[int], str] | None = None) -> float:
+    """The largest |balance| [N+1] (J) as a fraction of ``reference`` (J); raises
+    SimulationError, saying where and what to change, above ``tolerance``.
+
+    what: names the reference energy; detail(k): the ledger terms at step k, if given.
+    """
+    error = float(np.max(np.abs(balance)) / reference) if reference > 0 else 0.0
+    if error > tolerance:
+        k = int(np.argmax(np.abs(balance)))
+        terms = f": {detail(k)}" if detail is not None else ""
+        raise SimulationError(
+            f"{kind}: energy balance error {100 * error:.3g} % of {what} {reference:.6g} J "
+            f"(at t = {k * h:.6g} s{terms}) exceeds {100 * tolerance:g} %; reduce the "
+            f"timestep (now {h:.3g} s, h*omega_max = {h * omega_max:.3g}), or look for an "
+            f"element far stiffer, or a mass far lighter, than the rest")
+    return error
 
 
 def _junction_part(built: BuiltModel, slot: ElementSlot, x_total: np.ndarray,
@@ -257,18 +277,13 @@ def reduce(built: BuiltModel, steps: Steps, *,
     channels["energy/absorbed"] = absorbed_total[sample]
     channels["energy/external"] = external[sample]
     channels["energy/balance"] = balance[sample]
-    error = float(np.max(np.abs(balance)) / reference) if reference > 0 else 0.0
-    if error > energy_tolerance:
-        worst = int(np.argmax(np.abs(balance)))
-        raise SimulationError(
-            f"{sc.kind}: energy balance error {100 * error:.3g} % of the reference energy "
-            f"{reference:.6g} J (at t = {worst * h:.6g} s) exceeds {100 * energy_tolerance:g} %; "
-            f"reduce the timestep (now {h:.3g} s, h*omega_max = {h * built.omega_max:.3g}), "
-            f"or look for an element far stiffer, or a mass far lighter, than the rest")
+    error = check_energy(sc.kind, balance, reference, h, built.omega_max, energy_tolerance,
+                         what="the reference energy")
     return Result(
         scenario=sc, time=time, channels=channels, timestep=h,
         energy_error=error, omega_max=built.omega_max)
 
 
-__all__ = ["simulate", "run", "record", "record_many", "reduce", "SimulationError", "Steps", "nsteps",
+__all__ = ["simulate", "run", "record", "record_many", "reduce", "check_energy",
+           "SimulationError", "Steps", "nsteps",
            "element_force", "element_elastic"]

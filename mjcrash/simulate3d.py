@@ -54,6 +54,7 @@ from .simulate import (
     ENERGY_TOLERANCE,
     TIME,
     SimulationError,
+    check_energy,
     _trapezoid_cumulative,
     element_elastic,
     element_force,
@@ -280,17 +281,12 @@ def run3d(built: BuiltModel3D, *, energy_tolerance: float = ENERGY_TOLERANCE) ->
     ch["energy/tyres"] = -tyre_work[sample]
     ch["energy/external"] = external[sample]
     ch["energy/balance"] = balance[sample]
-    reference = float(kinetic[0])
-    error = float(np.max(np.abs(balance)) / reference) if reference > 0 else 0.0
-    if error > energy_tolerance:
-        k = int(np.argmax(np.abs(balance)))
-        raise SimulationError(
-            f"{sc.kind}: energy balance error {100 * error:.3g} % of the initial kinetic "
-            f"energy {reference:.6g} J (at t = {k * h:.6g} s: kinetic {kinetic[k]:.6g}, "
-            f"elastic {elastic_total[k]:.6g}, absorbed {absorbed_total[k]:.6g}, contact "
-            f"{-contact_work[k]:.6g}, tyres {-tyre_work[k]:.6g} J) exceeds "
-            f"{100 * energy_tolerance:g} %; reduce the timestep (now {h:.3g} s, "
-            f"h*omega_max = {h * built.omega_max:.3g})")
+    error = check_energy(
+        sc.kind, balance, float(kinetic[0]), h, built.omega_max, energy_tolerance,
+        what="the initial kinetic energy",
+        detail=lambda k: (f"kinetic {kinetic[k]:.6g}, elastic {elastic_total[k]:.6g}, "
+                          f"absorbed {absorbed_total[k]:.6g}, contact {-contact_work[k]:.6g}, "
+                          f"tyres {-tyre_work[k]:.6g} J"))
     return Result(scenario=sc, time=time, channels=ch, timestep=h, energy_error=error,
                   omega_max=built.omega_max)
 
