@@ -722,7 +722,20 @@ def dumps(scenario: Scenario) -> str:
 
 
 def dump(scenario: Scenario, path: str | os.PathLike[str]) -> None:
-    """Write ``scenario`` as a TOML scene file (UTF-8)."""
-    with open(os.fspath(path), "w", encoding="utf-8") as fh:
-        fh.write(dumps(scenario))
+    """Write ``scenario`` as a TOML scene file (UTF-8), atomically: a temporary file
+    beside it, renamed into place once complete."""
+    import tempfile
+
+    text = dumps(scenario)
+    target = os.fspath(path)
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(target)),
+                               prefix=".scene-", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
 
