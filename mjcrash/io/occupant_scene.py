@@ -13,6 +13,7 @@ from typing import Any
 
 from ..model import HalfSinePulse, SinePulse, TablePulse, TeswPulse
 from ..model.occupant import Chest, Joint, Occupant, Posture, Segment, Site, Sphere
+from ..model.occupant_door import Door, DoorContact
 from ..model.occupant_sled import OccupantSled
 from ..model.restraint import (
     BeltPoint,
@@ -28,7 +29,7 @@ from ..model.restraint import (
 CLASSES: dict[str, type] = {c.__name__: c for c in (
     OccupantSled, Occupant, Segment, Joint, Site, Sphere, Chest, Posture, Interior, Surface,
     ForceDeflection, SeatBelt, BeltPoint, Retractor, Pretensioner, LoadLimiter, TeswPulse,
-    HalfSinePulse, SinePulse, TablePulse)}
+    HalfSinePulse, SinePulse, TablePulse, Door, DoorContact)}
 FORMAT = "mjcrash-occupant-sled-1"
 
 

@@ -27,6 +27,7 @@ import numpy as np
 from .meta import FLAG, quantity
 from .occupant import Occupant, hybrid_iii_50th, site_positions, sphere_positions
 from .occupant_checks import Vec3, fail, number, vec
+from .occupant_door import Door
 from .pulses import PULSE_TYPES, Pulse
 from .restraint import (
     BeltPoint,
@@ -52,7 +53,9 @@ class OccupantSled(Scenario):
     lock_omega: rad/s; when set, the occupant is held in its posture (every joint, the
     root's freedom included) by springs and dampers that give every mode that natural
     frequency and the damping ratio ``lock_zeta`` (the rigid, locked limit of the
-    closed-form checks).
+    closed-form checks; the door, if any, is not locked).
+    door: the struck side's door, an intruding surface the occupant meets
+    (:class:`~mjcrash.model.occupant_door.Door`; None: no door, the sled as before).
     """
 
     occupant: Occupant = field(default_factory=hybrid_iii_50th)
@@ -63,6 +66,7 @@ class OccupantSled(Scenario):
     gravity: bool = field(default=False, metadata=FLAG)
     lock_omega: float | None = None
     lock_zeta: float = 0.7
+    door: Door | None = None
     kind: ClassVar[str] = "occupant_sled"
 
     def __post_init__(self) -> None:
@@ -100,6 +104,14 @@ class OccupantSled(Scenario):
                 if p.site is not None and p.site not in sites:
                     fail(o, f"interior.belts[{b.name!r}].route", p.site,
                          f"names no occupant site (have {sorted(sites)})")
+        if self.door is not None:
+            if not isinstance(self.door, Door):
+                fail(o, "door", self.door, "must be a Door or None")
+            segments = {s.name for s in self.occupant.segments}
+            for c in self.door.contacts:
+                if c.segment not in segments:
+                    fail(o, f"door.contacts[{c.name!r}].segment", c.segment,
+                         f"names no occupant segment (have {sorted(segments)})")
 
     @property
     def vehicles(self) -> tuple:  # type: ignore[override]
