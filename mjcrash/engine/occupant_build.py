@@ -46,6 +46,7 @@ import numpy as np
 
 from mjcrash import laws
 from mjcrash.engine import templates
+from mjcrash.engine.occupant_door import DOOR_DRIVE, DOOR_JOINT, door_specs, drive_pulse
 from mjcrash.engine.plugin import ensure_plugin_loaded
 from mjcrash.engine.timestep import choose_timestep
 from mjcrash.model.occupant import (
@@ -119,6 +120,7 @@ class BuiltOccupant:
     instruments: role ("head", "chest", "pelvis") -> site id. knees: site name -> id.
     femurs: welded femur segment -> body id. belt_rest: belt -> rest length (m) as
     computed from the posture. sternum_dof: qpos address of the sternum (-1: none).
+    door_dof: the door's slide (-1: none; see :mod:`mjcrash.engine.occupant_door`).
     """
 
     scenario: OccupantSled
@@ -137,6 +139,7 @@ class BuiltOccupant:
     sternum_dof: int
     sensors: dict[str, int]  # sensor name -> address in sensordata
     locks: tuple[LockSlot, ...] = ()
+    door_dof: int = -1  # qpos/qvel address of the door's slide (-1: no door)
 
     @property
     def output_stride(self) -> int:
@@ -378,6 +381,9 @@ def _spec(sc: OccupantSled) -> tuple[mujoco.MjSpec, list[tuple[str, str, float, 
     assert sc.pulse is not None
     law_specs.append(("pulse", (), laws.pack_pulse_field(sc.pulse, sc.load_direction), 0.0,
                       0.0, "pulse", ZERO))
+    # -- the struck side's door (after every other law: their actuator ids stay)
+    if sc.door is not None:
+        law_specs += door_specs(spec, sc, bodies, surface_frame(np.array(sc.door.normal)))
     # -- accelerometers: the instruments, and every body's centre of mass
     for role, site in occ.instruments:
         spec.add_sensor(name=f"acc/{role}", type=mujoco.mjtSensor.mjSENS_FRAMELINACC,
@@ -399,6 +405,11 @@ def _spec(sc: OccupantSled) -> tuple[mujoco.MjSpec, list[tuple[str, str, float, 
                      gear=gear)
         elif role == "belt":
             _add_law(spec, name, params, mujoco.mjtTrn.mjTRN_TENDON, f"belt/{key[0]}")
+        elif role == "door":
+            _add_law(spec, name, params, mujoco.mjtTrn.mjTRN_SITE, f"door_sphere/{key[1]}",
+                     refsite=f"door_surface/{key[1]}", gear=(0.0, 0.0, -1.0))
+        elif role == "door_drive":
+            _add_law(spec, name, params, mujoco.mjtTrn.mjTRN_JOINT, DOOR_JOINT)
         else:  # the field: an actuator of gear 0 on the root's first joint
             _add_law(spec, name, params, mujoco.mjtTrn.mjTRN_JOINT,
                      f"occupant/root_{occ.root_dofs[0]}", gear=(0.0,))
@@ -442,17 +453,22 @@ def build_occupant_sled(scenario: OccupantSled) -> BuiltOccupant:
     kmat = np.diag(stiffness)
     cmat = np.diag(damping)
     locks: list[tuple[str, np.ndarray, float, float]] = []
+    door_jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, DOOR_JOINT)
+    door_dof = int(model.jnt_dofadr[door_jid]) if door_jid >= 0 else -1
     if sc.lock_omega is not None:
         # K = w^2 M(posture), C = 2 zeta w M: fixed tendons along the eigenvectors of M,
         # so that every mode of the locked occupant has the lock's frequency and damping
+        # (the occupant's dofs only: the door is driven, not locked)
         w, z = sc.lock_omega, sc.lock_zeta
-        mu, vecs = np.linalg.eigh(mass_matrix)
+        own = np.array([d for d in range(model.nv) if d != door_dof])
+        mu, vecs = np.linalg.eigh(mass_matrix[np.ix_(own, own)])
         dof_joint = {int(model.jnt_dofadr[j]):
                      mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j)
                      for j in range(model.njnt)}
-        for i in range(model.nv):
+        for i in range(len(own)):
             ten = spec.add_tendon(name=f"lock/{i}")
-            coef = vecs[:, i]
+            coef = np.zeros(model.nv)
+            coef[own] = vecs[:, i]
             for dof in range(model.nv):
                 if coef[dof] != 0.0:
                     ten.wrap_joint(dof_joint[dof], float(coef[dof]))
@@ -479,6 +495,12 @@ def build_occupant_sled(scenario: OccupantSled) -> BuiltOccupant:
     omega_max = max(omega_k, rate_c)
     h = choose_timestep(sc, omega_max, where=" (occupant joints, contacts, belts)")
     spec.option.timestep = h
+    if sc.door is not None:  # the door's drive at the engine's steps
+        nsteps = round(1.0 / (sc.output_rate * h)) * round(sc.duration * sc.output_rate)
+        drive = laws.pack_pulse(drive_pulse(sc.door, h, nsteps), sc.door.mass)
+        spec.numeric(laws.NUMERIC_PREFIX + DOOR_DRIVE).data = [float(v) for v in drive]
+        law_specs = [ls if ls[5] != DOOR_DRIVE else (*ls[:2], drive, *ls[3:])
+                     for ls in law_specs]
     spec.add_key(name=KEYFRAME, qpos=[0.0] * model.nq, qvel=[0.0] * model.nv)
     model = spec.compile()
 
@@ -513,7 +535,7 @@ def build_occupant_sled(scenario: OccupantSled) -> BuiltOccupant:
                      for role, s in occ.instruments},
         knees={s: oid(mujoco.mjtObj.mjOBJ_SITE, f"site/{s}") for s in occ.knees},
         femurs={f: bodies[f] for f in occ.femurs}, belt_rest=rests,
-        sternum_dof=next((j.dof for j in joints if j.name == STERNUM), -1),
+        sternum_dof=next((j.dof for j in joints if j.name == STERNUM), -1), door_dof=door_dof,
         sensors={mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_SENSOR, i):
                  int(model.sensor_adr[i]) for i in range(model.nsensor)})
 

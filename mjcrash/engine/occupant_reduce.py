@@ -31,6 +31,10 @@ own motion to the sled-frame motion MuJoCo solves):
   ``/friction_work`` the friction's (J).
 * ``sled/a`` (m/s^2, the sled's acceleration along the load direction: -pulse) and
   ``sled/v`` (m/s).
+* with a door (:mod:`mjcrash.engine.occupant_door`): ``contact/door/<contact>/force``
+  and ``/deflection`` per body (pelvis, thorax, shoulder, ...), ``contact/door/force``,
+  ``door/intrusion`` (m, the prescribed history), ``/displacement`` (m, as run),
+  ``/velocity`` (m/s), ``/force`` (N) and ``energy/door`` (J, its work: external).
 * ``energy/kinetic``, ``/elastic``, ``/absorbed``, ``/external``, ``/balance`` (J).
 
 Energy ledger (sled frame): kinetic energy 0.5 v^T M(q) v with centred velocities;
@@ -58,6 +62,7 @@ import numpy as np
 from mjcrash import laws
 from mjcrash.engine.ledger import check_energy
 from mjcrash.engine.occupant_build import G0, BuiltOccupant, build_occupant_sled
+from mjcrash.engine.occupant_door import door_terms
 from mjcrash.engine.record import Steps
 from mjcrash.engine.record import record_many as engine_record_many
 from mjcrash.errors import SimulationError
@@ -257,8 +262,9 @@ def reduce_occupant_sled(built: BuiltOccupant, steps: OccupantSteps, *,
     # the field's work: a(t) times the rate of the mass-weighted position along it
     momentum_x = np.einsum("kbi,b,i->k", steps.xipos[:, body_ids], body_mass, direction)
     external += _cumtrapz(a_pulse * _rate(momentum_x, h), h)
+    door_force: dict[str, np.ndarray] = {}
     for slot in built.laws:
-        if slot.role == "pulse":
+        if slot.role in ("pulse", "door_drive"):
             continue
         x = steps.actuator_length[:, slot.actuator]
         f = -steps.actuator_force[:, slot.actuator]
@@ -276,9 +282,11 @@ def reduce_occupant_sled(built: BuiltOccupant, steps: OccupantSteps, *,
             ch[f"{base}/absorbed"] = (work - el)[sample]
             elastic += el
             absorbed += work - el
-        elif slot.role == "contact":
+        elif slot.role in ("contact", "door"):
             el = laws.elastic_energy(slot.params, x, state[:, 0])
             surface, sphere = slot.key
+            if slot.role == "door":
+                door_force[sphere] = f
             ch[f"contact/{surface}/{sphere}/force"] = f[sample]
             ch[f"contact/{surface}/{sphere}/deflection"] = x[sample]
             contact_force[surface] = contact_force.get(surface, 0.0) + f
@@ -315,6 +323,13 @@ def reduce_occupant_sled(built: BuiltOccupant, steps: OccupantSteps, *,
 
     # -- energy ledger
     kinetic = kinetic_energy(m, steps.M, vbar)
+    if sc.door is not None:  # the door is outside the occupant's system
+        rate = _rate(steps.qpos[:, built.door_dof], h)
+        door_ch, door_work, door_kinetic = door_terms(
+            sc, steps.qpos, vbar, built.door_dof, door_force, rate, h, sample)
+        ch.update(door_ch)
+        external += door_work
+        kinetic = kinetic - door_kinetic
     stiff = np.array([j.stiffness for j in built.joints])
     damp = np.array([j.damping for j in built.joints])
     dofs = np.array([j.dof for j in built.joints])
