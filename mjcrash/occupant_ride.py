@@ -32,11 +32,25 @@ the centre of mass; ``yaw`` reports the body's yaw at the end) and the vehicle's
 and heave (not modelled in 3D runs either).
 
 **Side and rear impacts.** The interiors are frontal: a seat, belts, knee bolster and
-airbag, with no door, side structure, side airbag or head restraint, and the Hybrid III
-is a frontal dummy. Contact with the struck side's intrusion is not modelled, so a
-lateral load direction (|y| > |x|) is refused unless ``allow_lateral=True``, and even
-then the result carries a note; a rear-loaded occupant (load toward the seat back) runs
-with a note that no head restraint is modelled.
+airbag, with no side airbag or head restraint, and the Hybrid III is a frontal dummy.
+A lateral load direction (|y| > |x|) is refused unless ``allow_lateral=True``; a
+rear-loaded occupant (load toward the seat back) runs with a note that no head restraint
+is modelled.
+
+**The struck side's door** (:func:`door_from_run`, on by default in
+:func:`occupant_in_vehicle`). In a 3D run whose near side (the driver's left, the
+passenger's right) crushes at the occupant's station, a
+:class:`~mjcrash.model.occupant_door.Door` beside the occupant moves inward with that
+side's crush (the outline cells' ``<veh>/<side><j>/crush``, relative to the body) and
+the occupant's pelvis, thorax and shoulder meet it through the door trim's law. The
+station is the seat's: the vehicle mass named ``occupant`` (its fore-aft position in
+the vehicle frame, taken as the H-point's), or ``station``; the history is the
+overlap-weighted mean crush of the side's cells over the fore-aft span of the door
+contacts (pelvis to shoulder, about 0.3 m). The planar model has no height, so the
+pelvis, thorax and shoulder all see that one history: a real door intrudes most at the
+sill and armrest, less at the window line. A side that crushes less than
+:data:`DOOR_THRESHOLD` there (frontal impacts, the far side, 1-D runs) gives no door:
+the occupant's run is then exactly the one without.
 """
 
 from __future__ import annotations
@@ -56,12 +70,20 @@ from .model import (
     VehicleImpact3D,
 )
 from .model.occupant import Occupant, hybrid_iii_50th
+from .model.occupant_door import (
+    DOOR_CLEARANCE,
+    DOOR_SIDES,
+    DOOR_TRIM,
+    Door,
+    contact_positions,
+    hybrid_iii_door_contacts,
+)
 from .model.occupant_sled import INTERIORS, OccupantSled
-from .model.restraint import Interior
+from .model.restraint import ForceDeflection, Interior
 from .result import Result
 
-__all__ = ["CabinPulse", "VEHICLE_RUNS", "cabin_pulse", "is_vehicle_run",
-           "occupant_in_vehicle"]
+__all__ = ["CabinPulse", "DOOR_THRESHOLD", "SEAT_SIDES", "VEHICLE_RUNS", "cabin_pulse",
+           "door_from_run", "is_vehicle_run", "occupant_in_vehicle"]
 
 log = logging.getLogger(__name__)
 
@@ -69,6 +91,12 @@ log = logging.getLogger(__name__)
 VEHICLE_RUNS = (BarrierImpact, VehicleImpact, BarrierImpact3D, VehicleImpact3D)
 #: the largest |y| / |x| of the load direction run without ``allow_lateral``
 LATERAL_LIMIT = 1.0
+#: m, the least peak intrusion at the occupant's station that puts a door beside it
+DOOR_THRESHOLD = 1e-3
+#: the near (outboard) side of each preset seat (left-hand drive)
+SEAT_SIDES = {"driver": "left", "passenger": "right"}
+#: the vehicle mass whose station is the seat's
+SEAT_MASS = "occupant"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -170,9 +198,10 @@ def cabin_pulse(result: Result, *, vehicle: str | None = None) -> CabinPulse:
     notes = []
     if abs(direction[1]) > LATERAL_LIMIT * abs(direction[0]):
         notes.append(
-            f"lateral load (direction {direction[0]:.3f}, {direction[1]:.3f}): contact with "
-            "the struck side's intrusion (door, side structure, side airbag) is not "
-            "modelled, and the frontal interior and the Hybrid III are not made for it")
+            f"lateral load (direction {direction[0]:.3f}, {direction[1]:.3f}): the struck "
+            "side's intrusion is modelled only as a door panel beside a near-side occupant "
+            "(no side airbag), and the frontal interior and the Hybrid III are not made "
+            "for it")
     if direction[0] < -abs(direction[1]):
         notes.append("rear-loaded occupant (toward the seat back): no head restraint is "
                      "modelled")
@@ -191,29 +220,119 @@ def cabin_pulse(result: Result, *, vehicle: str | None = None) -> CabinPulse:
                       perpendicular_ratio=ratio, yaw=yaw, notes=tuple(notes))
 
 
+def _vehicle3d(sc: Scenario, name: str):
+    for v in getattr(sc, "vehicles3d", ()) or ():
+        if v.name == name:
+            return v
+    return None
+
+
+def door_from_run(result: Result, *, side: str, vehicle: str | None = None,
+                  occupant: Occupant | None = None, clearance: float = DOOR_CLEARANCE,
+                  law: ForceDeflection = DOOR_TRIM, station: float | None = None,
+                  head: bool = False, threshold: float = DOOR_THRESHOLD) -> Door | None:
+    """The door on ``side`` ("left" or "right") of ``vehicle``'s occupant in the 3D run
+    ``result`` (None: the first vehicle), driven by that side's crush at the occupant's
+    station (see the module docstring); None where the side's peak intrusion there is
+    below ``threshold`` (m), and for a 1-D run.
+
+    occupant: whose posture places the contacts (default Hybrid III 50th, contacts
+    :func:`~mjcrash.model.occupant_door.hybrid_iii_door_contacts` with ``head``).
+    clearance: m (>= 0), nearest contact to the door's face. law: the trim's. station: m,
+    the H-point's fore-aft position in the vehicle frame (J211 x from the centre of
+    mass); None: the station of the vehicle's mass named ``occupant``. Raises ValueError
+    naming the field, its value and the rule.
+    """
+    if side not in DOOR_SIDES:
+        raise ValueError(f"door side = {side!r}: must be one of {DOOR_SIDES}")
+    if isinstance(clearance, bool) or not isinstance(clearance, (int, float)) or not (
+            math.isfinite(clearance) and clearance >= 0.0):
+        raise ValueError(f"door clearance = {clearance!r}: must be a finite length >= 0 (m), "
+                         "the gap from the nearest contact sphere to the door's face")
+    if not (isinstance(threshold, (int, float)) and threshold > 0.0):
+        raise ValueError(f"door threshold = {threshold!r}: must be > 0 (m)")
+    sc = result.scenario
+    names = _vehicle_names(sc)
+    name = names[0] if vehicle is None else vehicle
+    if name not in names:
+        raise ValueError(f"vehicle = {name!r}: the run holds no such vehicle (have {names})")
+    v3 = _vehicle3d(sc, name)
+    if v3 is None:  # a 1-D run: no side structure
+        return None
+    if station is None:
+        if SEAT_MASS not in [m.name for m in v3.v.masses]:
+            raise ValueError(f"station = None: vehicle {name!r} has no mass named "
+                             f"{SEAT_MASS!r} to place the seat; give the H-point's station "
+                             "(m, forward of the centre of mass)")
+        station = v3.station(SEAT_MASS)
+    elif not (isinstance(station, (int, float)) and math.isfinite(station)):
+        raise ValueError(f"station = {station!r}: must be a finite length (m)")
+    occ = occupant if occupant is not None else hybrid_iii_50th()
+    contacts = hybrid_iii_door_contacts(side, head=head)
+    probe = Door(side=side, time=(0.0, 1.0, 2.0), intrusion=(0.0, 0.0, 0.0),
+                 clearance=clearance, law=law, contacts=contacts)
+    h_x = float(occ.posture.h_point[0])
+    pos = contact_positions(occ, probe)
+    lo = station + min(float(pos[c.name][0]) - c.radius for c in contacts) - h_x
+    hi = station + max(float(pos[c.name][0]) + c.radius for c in contacts) - h_x
+    weights, crush, cells = [], [], []
+    for cell in v3.cells:
+        if cell.row != side:
+            continue
+        w = min(hi, cell.station + 0.5 * cell.width) - max(lo, cell.station - 0.5 * cell.width)
+        key = f"{name}/{cell.name}/crush"
+        if w > 0.0 and key in result.channels:
+            weights.append(w)
+            crush.append(np.asarray(result[key], dtype=float))
+            cells.append(cell.name)
+    if not cells:
+        raise ValueError(f"station = {station:.4g} m: no {side} cell of vehicle {name!r} "
+                         f"spans the occupant ({lo:.3g} to {hi:.3g} m)")
+    u = np.average(np.stack(crush), axis=0, weights=weights)
+    u = u - u[0]
+    if not float(u.max()) >= threshold:
+        log.info("no door: %s side of %s intrudes at most %.3g m at station %.3g m",
+                 side, name, float(u.max()), station)
+        return None
+    t = np.asarray(result.time, dtype=float)
+    return Door(side=side, time=tuple(t - t[0]), intrusion=tuple(float(x) for x in u),
+                clearance=clearance, law=law, contacts=contacts, station=float(station),
+                cells=tuple(cells))
+
+
 def occupant_in_vehicle(result: Result, *, vehicle: str | None = None,
                         interior: str | Interior = "driver", occupant: Occupant | None = None,
                         duration: float | None = None,
-                        allow_lateral: bool = False) -> OccupantSled:
+                        allow_lateral: bool = False, door: bool | Door = True,
+                        door_clearance: float = DOOR_CLEARANCE,
+                        door_side: str | None = None) -> OccupantSled:
     """The occupant sled of ``occupant`` (default Hybrid III 50th) riding on the cabin of
     ``vehicle`` in the vehicle run ``result`` (:func:`cabin_pulse`; one-way coupling).
 
     interior: ``"driver"`` or ``"passenger"`` (the presets of
     :mod:`mjcrash.model.occupant_sled`, built around ``occupant``) or an Interior.
     duration: s, the occupant run's (None: the vehicle run's). allow_lateral: run a
-    load direction with |y| > |x| (side impact) anyway; the struck side's intrusion is
-    not modelled, so it is refused by default. The sled's title names the vehicle run
-    and the neglected perpendicular share; :func:`cabin_pulse` gives it and the notes.
+    load direction with |y| > |x| (side impact) anyway; it is refused by default (no
+    side airbag, a frontal dummy). door: True: the near side's door where it intrudes
+    (:func:`door_from_run` at ``door_clearance``, m, on ``door_side``: None for the
+    seat's near side, :data:`SEAT_SIDES`; an Interior with no ``door_side`` gets no
+    door); a Door: that one; False: none. The sled's title names the vehicle run, the
+    neglected perpendicular share and the door; :func:`cabin_pulse` gives the notes.
     """
+    if door_side is not None and door_side not in DOOR_SIDES:
+        raise ValueError(f"door_side = {door_side!r}: must be one of {DOOR_SIDES} or None")
+    if not isinstance(door, (bool, Door)):
+        raise ValueError(f"door = {door!r}: must be True, False or a Door")
     ride = cabin_pulse(result, vehicle=vehicle)
     if ride.lateral and not allow_lateral:
         x, y, _ = ride.load_direction
         raise ValueError(
             f"vehicle {ride.vehicle!r}: its cabin is loaded sideways (load direction "
-            f"{x:.3f}, {y:.3f}: |y| > |x|); the occupant sled models no contact with the "
-            "struck side's intrusion (door, side structure, side airbag) and its interior "
-            "is frontal, so a side impact is refused; to run the belted occupant on the "
-            "pulse anyway pass allow_lateral=True (command line: --occupant-lateral)")
+            f"{x:.3f}, {y:.3f}: |y| > |x|); the occupant sled models the struck side's "
+            "intrusion only as a door panel beside a near-side occupant (no side airbag) "
+            "and its interior and dummy are frontal, so a side impact is refused; to run "
+            "the belted occupant on the pulse anyway pass allow_lateral=True (command "
+            "line: --occupant-lateral)")
     occ = occupant if occupant is not None else hybrid_iii_50th()
     if isinstance(interior, str):
         if interior not in INTERIORS:
@@ -222,13 +341,22 @@ def occupant_in_vehicle(result: Result, *, vehicle: str | None = None,
         room = INTERIORS[interior](occ)
     else:
         room = interior
+    side = door_side if door_side is not None else (
+        SEAT_SIDES.get(interior) if isinstance(interior, str) else None)
+    the_door = door if isinstance(door, Door) else None
+    if door is True and side is not None:
+        the_door = door_from_run(result, side=side, vehicle=ride.vehicle, occupant=occ,
+                                 clearance=door_clearance)
     sc = result.scenario
     title = (f"occupant ({interior if isinstance(interior, str) else 'interior'}) on "
              f"{ride.vehicle}/{ride.mass} of: {sc.title or sc.kind}")
     if ride.perpendicular_ratio > 0.0:
         title += f" (perpendicular delta-V {100 * ride.perpendicular_ratio:.1f} % neglected)"
+    if the_door is not None:
+        title += (f"; {the_door.side} door, clearance {1000 * the_door.clearance:.0f} mm, "
+                  f"peak intrusion {1000 * the_door.peak_intrusion:.0f} mm")
     return OccupantSled(occupant=occ, interior=room, pulse=ride.pulse, speed=ride.speed,
-                        load_direction=ride.load_direction, title=title,
+                        load_direction=ride.load_direction, title=title, door=the_door,
                         duration=sc.duration if duration is None else duration)
 
 

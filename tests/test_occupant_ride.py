@@ -8,6 +8,9 @@
   a rigid body on the sled has the sled's acceleration).
 * A 3D oblique wall: the load direction is opposite the run's delta-V (J211 y right ->
   vehicle y left), the pulse integrates to |delta-V|, and a sideways load is refused.
+* FMVSS 214 (the MDB into the struck car's left side): the driver gets a door driven
+  by the left side's crush at the seat, meets it, and the ledger closes; the passenger
+  (far side), a frontal 3D run and a 1-D run get no door and run exactly as without.
 """
 
 from __future__ import annotations
@@ -19,11 +22,12 @@ import numpy as np
 import pytest
 
 from mjcrash import scenes
-from mjcrash.engine import simulate
+from mjcrash.engine import build, run, simulate
+from mjcrash.engine.occupant_reduce import ENERGY_TOLERANCE
 from mjcrash.model import BarrierImpact, Mass, Spring, Vehicle
 from mjcrash.model.occupant_sled import OccupantSled, driver_interior
 from mjcrash.model.restraint import Retractor
-from mjcrash.occupant_ride import cabin_pulse, occupant_in_vehicle
+from mjcrash.occupant_ride import cabin_pulse, door_from_run, occupant_in_vehicle
 
 G0 = 9.80665
 M, V, T = 1000.0, 8.0, 0.06  # kg, m/s, s: the half-sine's duration pi / w
@@ -37,6 +41,11 @@ def spring_run():
                   elements=(Spring(name="front", front="barrier", rear="cabin", k=K,
                                    one_sided="compression"),))
     return simulate(BarrierImpact(vehicle=car, speed=V, duration=0.08))
+
+
+@pytest.fixture(scope="module")
+def side_run():
+    return simulate(scenes.load("fmvss214_side_54kph"))
 
 
 @pytest.fixture(scope="module")
@@ -149,3 +158,71 @@ def test_refuses_a_sled_run_and_a_missing_vehicle(spring_run) -> None:
         cabin_pulse(fake)
     with pytest.raises(ValueError, match="interior = 'rear'"):
         occupant_in_vehicle(spring_run, interior="rear")
+
+
+def test_fmvss214_driver_meets_the_intruding_door(side_run) -> None:
+    """The struck car's left side (the driver's near side) crushes at the seat: the
+    door's history is the overlap-weighted mean of the cells over the contacts' span,
+    the door follows it as run, the pelvis and shoulder load it, and the occupant's
+    ledger, the door's work counted as external, closes within its tolerance."""
+    r = side_run
+    car = r.scenario.vehicles3d[1]
+    door = door_from_run(r, side="left", vehicle="car")
+    assert door is not None and door.station == pytest.approx(car.station("occupant"))
+    assert door.cells and all(c.startswith("left") for c in door.cells)
+    crush = np.stack([r[f"car/{c}/crush"] for c in door.cells])
+    assert crush.min(axis=0).max() - 1e-9 <= door.peak_intrusion <= crush.max() + 1e-9
+    assert door.peak_intrusion > 0.02
+    sled = occupant_in_vehicle(r, vehicle="car", interior="driver", allow_lateral=True)
+    assert sled.door == door and "left door" in sled.title
+    ro = run(build(sled))
+    assert ro.energy_error < ENERGY_TOLERANCE
+    assert np.abs(ro["energy/balance"]).max() < ENERGY_TOLERANCE * (
+        ro["energy/kinetic"][0] + np.abs(ro["energy/external"]).max())
+    follow = np.abs(ro["door/displacement"] - ro["door/intrusion"]).max()
+    assert follow < 2e-4, follow  # the occupant's push on the 1e6 kg door
+    assert ro["door/intrusion"].max() == pytest.approx(door.peak_intrusion, rel=1e-6)
+    for body in ("pelvis", "shoulder", "thorax"):
+        assert ro[f"contact/door/{body}/force"].max() > 1000.0, body
+    assert ro["door/force"].max() == pytest.approx(ro["contact/door/force"].max())
+    assert np.abs(ro["occupant/pelvis/a_y"]).max() > 10 * G0  # pushed right by the door
+    assert ro["occupant/pelvis/a_y"][np.argmax(ro["contact/door/pelvis/force"])] < 0
+
+
+def test_far_side_frontal_and_1d_get_no_door_and_run_as_without(side_run, oblique_run,
+                                                                spring_run) -> None:
+    assert door_from_run(side_run, side="right", vehicle="car") is None  # far side
+    far = occupant_in_vehicle(side_run, vehicle="car", interior="passenger",
+                              allow_lateral=True)
+    assert far.door is None
+    assert far == occupant_in_vehicle(side_run, vehicle="car", interior="passenger",
+                                      allow_lateral=True, door=False)
+    a = run(build(far))
+    b = run(build(occupant_in_vehicle(side_run, vehicle="car", interior="passenger",
+                                      allow_lateral=True, door=False)))
+    assert sorted(a.channels) == sorted(b.channels) and not any("door" in c for c in a.channels)
+    for name in a.channels:
+        assert np.array_equal(a[name], b[name]), name
+    for run_ in (oblique_run, spring_run):  # frontal 3D, 1-D
+        for seat in ("driver", "passenger"):
+            sled = occupant_in_vehicle(run_, interior=seat)
+            assert sled.door is None
+            assert sled == occupant_in_vehicle(run_, interior=seat, door=False)
+
+
+def test_door_bad_input_names_field_value_and_rule(side_run) -> None:
+    with pytest.raises(ValueError, match=r"door side = 'top': must be one of \('left', 'right'\)"):
+        door_from_run(side_run, side="top", vehicle="car")
+    with pytest.raises(ValueError, match=r"door clearance = -0.05: must be a finite length >= 0"):
+        door_from_run(side_run, side="left", vehicle="car", clearance=-0.05)
+    with pytest.raises(ValueError, match=r"door clearance = -0.05"):
+        occupant_in_vehicle(side_run, vehicle="car", allow_lateral=True, door_clearance=-0.05)
+    with pytest.raises(ValueError, match=r"door_side = 'up': must be one of"):
+        occupant_in_vehicle(side_run, vehicle="car", allow_lateral=True, door_side="up")
+    with pytest.raises(ValueError, match=r"station = None: vehicle 'mdb' has no mass named "
+                                         r"'occupant'"):
+        door_from_run(side_run, side="left", vehicle="mdb")
+    with pytest.raises(ValueError, match=r"vehicle = 'bus': the run holds no such vehicle"):
+        door_from_run(side_run, side="left", vehicle="bus")
+    with pytest.raises(ValueError, match=r"door = 'yes': must be True, False or a Door"):
+        occupant_in_vehicle(side_run, vehicle="car", door="yes")
