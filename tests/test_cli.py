@@ -220,3 +220,27 @@ def test_occupant_on_a_sideways_cabin_is_refused_unless_asked(tmp_path, capsys) 
     assert not out.exists(), "a refused run writes nothing"
     assert cli.main(["run", "side_pole_32kph", "--out", str(out), "--occupant-lateral"]) == 2
     assert "--occupant-lateral: needs --occupant" in capsys.readouterr().err
+
+
+def test_side_impact_driver_meets_the_door(tmp_path, capsys) -> None:
+    """--occupant-vehicle picks the struck car; its driver's near side intrudes, so the
+    summary shows the door loads and summary.json holds them with the clearance given;
+    the door's flags need --occupant and a clearance >= 0."""
+    out = tmp_path / "side"
+    assert cli.main(["run", "fmvss214_side_54kph", "--out", str(out), "--occupant", "driver",
+                     "--occupant-vehicle", "car", "--occupant-lateral",
+                     "--door-clearance", "80 mm"]) == 0
+    text = capsys.readouterr().out
+    assert "occupant (driver) on car/cabin" in text and "left door, clearance 80 mm" in text
+    assert "door (left): intrusion" in text and "lateral: pelvis" in text
+    door = json.loads((out / "occupant" / "summary.json").read_text())["ride"]["door"]
+    assert door["clearance"] == pytest.approx(0.08) and door["side"] == "left"
+    assert door["forces"]["pelvis"] > 1000.0 and door["cells"]
+    for args, msg in ((["--no-door"], "--no-door: needs --occupant"),
+                      (["--occupant", "driver", "--door-clearance", "-5 mm"],
+                       "--door-clearance -5 mm: must be >= 0"),
+                      (["--occupant", "driver", "--no-door", "--door-clearance", "0.1"],
+                       "--door-clearance: not with --no-door")):
+        assert cli.main(["run", "fmvss214_side_54kph", "--out", str(tmp_path / "x"),
+                         *args]) == 2
+        assert msg in capsys.readouterr().err

@@ -7,7 +7,12 @@ one-screen summary in the units of the field (g, km/h, mm, ms, kJ). With ``--occ
 driver|passenger`` the multibody occupant then rides on the vehicle's cabin
 (:func:`mjcrash.occupant_ride.occupant_in_vehicle`) and its run is written into
 DIR/occupant/ (the same four files, its summary with the cabin pulse it rode on), inside
-the same atomic replacement of DIR.
+the same atomic replacement of DIR. ``--occupant-vehicle NAME`` picks the vehicle (default
+the first: in a vehicle-to-vehicle side impact the struck car is usually the second).
+Where the seat's near side intrudes (3D side impacts) a door panel driven by that
+intrusion stands beside the occupant (``--door-clearance``, ``--no-door``), and the
+summary shows the door forces, the intrusion and the pelvis and thorax lateral
+accelerations (:func:`mjcrash.occupant_ride.door_from_run`).
 """
 
 from __future__ import annotations
@@ -90,13 +95,17 @@ def _write_files(tmp: Path, built, result, m, extra: dict | None = None) -> None
 def write_run(scenario, out: Path, *, memory_budget: float | None = None,
               engine: str = "cpu", replay: bool = False, isomme: Path | None = None,
               replace_isomme: bool = False, occupant: str | None = None,
-              occupant_lateral: bool = False):
+              occupant_lateral: bool = False, occupant_vehicle: str | None = None,
+              door: bool = True, door_clearance: float | None = None):
     """Simulate and write summary.json, channels.parquet, model.xml and model.mjb (and with
     ``replay`` the replay.rrd) into the folder ``out``; with ``isomme`` also an ISO-MME
     test folder there. With ``occupant`` ("driver" or "passenger") the occupant then
     rides on the first vehicle's cabin (one-way coupling) and its run's four files go
     into ``out/occupant/`` (``occupant_lateral``: also on a sideways-loaded cabin, which
-    is refused otherwise). Returns (Result, Metrics, OccupantRun or None).
+    is refused otherwise; ``occupant_vehicle``: whose cabin, default the first vehicle;
+    ``door``, ``door_clearance`` (m, None: the default): the near side's door, see
+    :func:`mjcrash.occupant_ride.occupant_in_vehicle`). Returns (Result, Metrics,
+    OccupantRun or None).
 
     Every output is composed in a temporary folder beside its target and renamed into
     place only once complete (the previous run's folder is replaced whole), so a failed
@@ -126,14 +135,27 @@ def write_run(scenario, out: Path, *, memory_budget: float | None = None,
     if occupant is not None:
         from dataclasses import asdict
 
+        from ..metrics.occupant_door import door_loads
+        from ..model.occupant_door import DOOR_CLEARANCE
         from ..occupant_ride import cabin_pulse, occupant_in_vehicle
 
-        sled = occupant_in_vehicle(result, interior=occupant, allow_lateral=occupant_lateral)
+        try:
+            sled = occupant_in_vehicle(
+                result, interior=occupant, allow_lateral=occupant_lateral,
+                vehicle=occupant_vehicle, door=door,
+                door_clearance=DOOR_CLEARANCE if door_clearance is None else door_clearance)
+        except ValueError as exc:
+            raise UsageError(f"--occupant {occupant}: {exc}") from exc
         built_o = build(sled)
         result_o = run(built_o, memory_budget=memory_budget)
-        cabin = cabin_pulse(result)
+        cabin = cabin_pulse(result, vehicle=occupant_vehicle)
         ride = OccupantRun(result_o, metrics(result_o), cabin)
         ride_info = {k: v for k, v in asdict(cabin).items() if k != "pulse"}
+        loads = door_loads(result_o)
+        if loads is not None:
+            d = sled.door
+            ride_info["door"] = {**loads.to_dict(), "clearance": d.clearance,
+                                 "station": d.station, "cells": list(d.cells)}
     with atomic_folder(out, replace=True) as tmp:
         _write_files(tmp, built, result, m)
         if ride is not None:
@@ -165,10 +187,35 @@ def run_command(args: argparse.Namespace) -> int:
     lateral = getattr(args, "occupant_lateral", False)
     if lateral and occupant is None:
         raise UsageError("--occupant-lateral: needs --occupant driver|passenger")
+    vehicle = getattr(args, "occupant_vehicle", None)
+    no_door = getattr(args, "no_door", False)
+    clearance = getattr(args, "door_clearance", None)
+    for flag, given in (("--occupant-vehicle", vehicle is not None), ("--no-door", no_door),
+                        ("--door-clearance", clearance is not None)):
+        if given and occupant is None:
+            raise UsageError(f"{flag}: needs --occupant driver|passenger")
+    if no_door and clearance is not None:
+        raise UsageError("--door-clearance: not with --no-door")
+    if clearance is not None:
+        from ..units import parse
+
+        try:
+            clearance = float(clearance)
+        except ValueError:
+            pass
+        try:
+            clearance = parse(clearance, "length", "--door-clearance")
+        except ValueError as exc:
+            raise UsageError(str(exc)) from exc
+        if not clearance >= 0.0:
+            raise UsageError(f"--door-clearance {args.door_clearance}: must be >= 0 (the gap "
+                             "from the occupant to the door's inner face)")
     result, m, ride = write_run(scenario, out, memory_budget=args.memory_budget * 1e9,
                                 engine=args.engine, replay=in_folder, isomme=isomme,
                                 replace_isomme=getattr(args, "replace_isomme", False),
-                                occupant=occupant, occupant_lateral=lateral)
+                                occupant=occupant, occupant_lateral=lateral,
+                                occupant_vehicle=vehicle, door=not no_door,
+                                door_clearance=clearance)
     print(summary_text(result, m))
     print(f"  wrote {args.out}/summary.json, channels.parquet, model.xml, model.mjb")
     if ride is not None:
@@ -209,8 +256,17 @@ def add_parsers(sub) -> None:
                    help="then run the multibody occupant (Hybrid III 50th) in this seat on "
                         "the first vehicle's cabin (one-way coupling) into OUT/occupant/")
     r.add_argument("--occupant-lateral", action="store_true",
-                   help="with --occupant: run it on a sideways-loaded cabin too (no contact "
-                        "with the struck side's intrusion is modelled; refused otherwise)")
+                   help="with --occupant: run it on a sideways-loaded cabin too (refused "
+                        "otherwise: no side airbag, a frontal dummy)")
+    r.add_argument("--occupant-vehicle", metavar="NAME",
+                   help="with --occupant: ride in this vehicle's cabin (default: the first "
+                        "vehicle; the struck car of a side impact is often the second)")
+    r.add_argument("--door-clearance", metavar="LENGTH",
+                   help="with --occupant: gap from the occupant to the near-side door's "
+                        "inner face (default 100 mm; a number is in m, or e.g. '80 mm')")
+    r.add_argument("--no-door", action="store_true",
+                   help="with --occupant: no door beside the occupant even where its side "
+                        "intrudes")
     r.add_argument("--replace-isomme", action="store_true",
                    help="replace a non-empty --isomme folder (refused otherwise)")
     viewer_flags(r, "write the 3D replay (rerun recording) to FILE.rrd")

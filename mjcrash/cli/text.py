@@ -6,6 +6,7 @@ import math
 
 from .. import __version__
 from ..metrics import Metrics, OccupantInjury, VehicleMetrics3D
+from ..metrics.occupant_door import DoorLoads, door_loads
 from ..result import Result
 from ..units import show, to_display
 
@@ -71,6 +72,21 @@ def occupant_lines(m: OccupantInjury) -> list[str]:
     return lines
 
 
+def door_lines(d: DoorLoads | None) -> list[str]:
+    """The door loads of an occupant run with a door (none without)."""
+    if d is None:
+        return []
+    forces = ", ".join(f"{k} {show(v, 'force')} at {show(d.force_times[k], 'time')}"
+                       for k, v in d.forces.items())
+    return [
+        f"  door ({d.side}): intrusion {show(d.intrusion, 'length')}, speed "
+        f"{show(d.intrusion_velocity, 'velocity')}; force {show(d.total, 'force')} ({forces})",
+        f"  lateral: pelvis {show(d.pelvis_lateral, 'acceleration')} at "
+        f"{show(d.pelvis_lateral_time, 'time')}, thorax "
+        f"{show(d.thorax_lateral, 'acceleration')} at {show(d.thorax_lateral_time, 'time')}",
+    ]
+
+
 def summary_text(result: Result, m: Metrics | OccupantInjury) -> str:
     """The one-screen summary of a run (units of the field)."""
     sc = result.scenario
@@ -78,7 +94,7 @@ def summary_text(result: Result, m: Metrics | OccupantInjury) -> str:
              f"  duration {show(sc.duration, 'duration')}, timestep {result.timestep:.3g} s, "
              f"output {sc.output_rate / 1e3:g} kHz"]
     if isinstance(m, OccupantInjury):
-        return "\n".join(lines + occupant_lines(m))
+        return "\n".join(lines + occupant_lines(m) + door_lines(door_loads(result)))
     for v in m.vehicles:
         lines += _vehicle_lines(v)
     if m.mutual_crush is not None:
