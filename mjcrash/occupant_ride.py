@@ -91,8 +91,10 @@ log = logging.getLogger(__name__)
 VEHICLE_RUNS = (BarrierImpact, VehicleImpact, BarrierImpact3D, VehicleImpact3D)
 #: the largest |y| / |x| of the load direction run without ``allow_lateral``
 LATERAL_LIMIT = 1.0
-#: m, the least peak intrusion at the occupant's station that puts a door beside it
-DOOR_THRESHOLD = 1e-3
+#: m, the least peak intrusion at the occupant's station that puts a door beside it:
+#: below it the crush is the far side's cells lagging the struck body (their own light
+#: masses: about 5 mm on the right side in side_pole_32kph), not an intrusion
+DOOR_THRESHOLD = 0.01
 #: the near (outboard) side of each preset seat (left-hand drive)
 SEAT_SIDES = {"driver": "left", "passenger": "right"}
 #: the vehicle mass whose station is the seat's
