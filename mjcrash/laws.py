@@ -287,8 +287,16 @@ def _crush_set(p: np.ndarray, dm: float) -> float:
     return dm - fm / p[1]
 
 
-def force(p: np.ndarray, x: float, v: float, state: Sequence[float], t: float = 0.0) -> float:
-    """Element force F (N; >= 0 resists engagement) at deflection x, rate v."""
+def force(p: np.ndarray, x: float, v: float, state: Sequence[float], t: float = 0.0,
+          tol: float = 0.0) -> float:
+    """Element force F (N; >= 0 resists engagement) at deflection x, rate v.
+
+    tol (m): how far below its largest crush d_m a crush, contact or held_crush law
+    still counts as loading, its loading damper on. The plugin passes 0 on transmissions
+    linear in qpos (joints, fixed tendons: d_m is the exact length) and h v for v > 0 on
+    site and spatial ones, whose d_m is the first-order length after the step, which
+    the next step's exact length misses by rounding (or O(h^2)): without it the damper
+    flickered off on about half the loading steps of an occupant's contact."""
     kind = int(p[0])
     if kind == FRICTION:
         raise ValueError("friction: the force needs the partner's normal force; use "
@@ -314,7 +322,10 @@ def force(p: np.ndarray, x: float, v: float, state: Sequence[float], t: float = 
             if v > 0.0:
                 f += p[4] * v
             return f
-        return _crush_unload(p, xe, dm)
+        f = _crush_unload(p, xe, dm)
+        if v > 0.0 and xe >= dm - tol:  # on the envelope within the state's error
+            f += p[4] * v
+        return f
     if kind == KELVIN_CONTACT:
         if x < 0.0:  # in contact from x = 0: a closing impact starts at F = c v
             return 0.0

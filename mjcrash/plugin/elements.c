@@ -460,7 +460,13 @@ static double retractor_limit(const mjtNum* p, double pay) {
   return pay < p[8] ? p[7] : p[9];
 }
 
-static double law_force(const mjtNum* p, double x, double v, const mjtNum* state, double t) {
+// force of a law at length x, rate v, state, time t; tol (m): how far below its largest
+// crush d_m a crush-type law still counts as loading (its loading damper on): 0 on
+// transmissions linear in qpos, where d_m is the exact length; h v (v > 0) on site and
+// spatial transmissions, whose d_m is the first-order length after the step, which
+// the next step's exact length misses by rounding or O(h^2) (loading_tolerance)
+static double law_force(const mjtNum* p, double x, double v, const mjtNum* state, double t,
+                        double tol) {
   int kind = (int)p[0];
   switch (kind) {
     case CRUSH:
@@ -484,7 +490,11 @@ static double law_force(const mjtNum* p, double x, double v, const mjtNum* state
         }
         return f;
       }
-      return crush_unload(p, xe, dm);
+      double f = crush_unload(p, xe, dm);
+      if (v > 0.0 && xe >= dm - tol) {  // on the envelope within the state's error
+        f += p[4] * v;
+      }
+      return f;
     }
     case KELVIN_CONTACT:
       if (x < 0.0) {  // in contact from x = 0: a closing impact starts at F = c v
@@ -688,6 +698,11 @@ static int linear_transmission(const mjModel* m, int i) {
   return 1;
 }
 
+// tol of law_force for actuator i at rate v (see there)
+static double loading_tolerance(const mjModel* m, int i, double v) {
+  return v > 0.0 && !linear_transmission(m, i) ? m->opt.timestep * v : 0.0;
+}
+
 // transmission length of actuator i after the step for a transmission that is not linear
 // in qpos (spatial tendon, site): first order, x0 + h * (moment at the step's start) .
 // (new qvel), the displacement semi-implicit Euler gives to first order
@@ -814,14 +829,18 @@ static void element_compute(const mjModel* m, mjData* d, int instance, int capab
     const Cache* c = (const Cache*)d->plugin_data[instance];
     int pa = (int)p[1], pinst = m->actuator_plugin[pa], pout = m->actuator_outadr[pa];
     const mjtNum* pp = m->numeric_data + m->numeric_adr[c->pnum];
-    double fn = law_force(pp, d->actuator_length[pout], d->actuator_velocity[pout],
-                          d->plugin_state + m->plugin_stateadr[pinst], d->time);
+    double vn = d->actuator_velocity[pout];
+    double fn = law_force(pp, d->actuator_length[pout], vn,
+                          d->plugin_state + m->plugin_stateadr[pinst], d->time,
+                          loading_tolerance(m, pa, vn));
     double w = p[2] >= 0 ? d->actuator_velocity[m->actuator_outadr[(int)p[2]]] : 0.0;
     d->actuator_force[out] = -friction_force(p, fn, d->actuator_velocity[out], w);
     return;
   }
   const mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
-  double f = law_force(p, d->actuator_length[out], d->actuator_velocity[out], state, d->time);
+  double v = d->actuator_velocity[out];
+  double f = law_force(p, d->actuator_length[out], v, state, d->time,
+                       loading_tolerance(m, i, v));
   d->actuator_force[out] = (int)p[0] == PULSE ? f : -f;
 }
 

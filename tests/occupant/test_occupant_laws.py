@@ -276,7 +276,8 @@ def test_first_order_length_on_spatial_and_site_transmissions(kind: str,
         mujoco.mj_step(m, d)
         x0, v0 = float(d.actuator_length[i]), float(d.actuator_velocity[i])
         got = -float(d.actuator_force[i])
-        assert got == laws.force(p, x0, v0, s0, t0), f"{kind}: step {k}: force"
+        tol = H * v0 if v0 > 0.0 else 0.0  # the plugin's loading tolerance off a joint
+        assert got == laws.force(p, x0, v0, s0, t0, tol), f"{kind}: step {k}: force"
         rate = 0.0
         out = m.actuator_outadr[i]
         for j in range(d.moment_rowadr[out], d.moment_rowadr[out] + d.moment_rownnz[out]):
@@ -289,6 +290,41 @@ def test_first_order_length_on_spatial_and_site_transmissions(kind: str,
     assert max(forces) > 0, f"{kind}: the law never engaged"
     if kind == "tendon":
         assert d.plugin_state[adr] > 0, "tendon: the load limiter never paid out"
+    assert not mj_warnings.messages
+
+
+def test_site_contact_damps_on_every_loading_step(mj_warnings: _Warnings) -> None:
+    """A ball driven into a site contact by a constant force loads it monotonically: its
+    loading damper acts on every step of that loading, F = F_load(x) + c v or, when
+    the first-order d_m is a hair above the exact length, the unloading line at x plus
+    c v. (With the exact comparison x - gap >= d_m the damper was off on about half
+    those steps: d_m is x0 + h J qvel, which the next exact length misses by rounding.)"""
+    c = 50.0
+    p = laws.pack_contact(((0.0, 0.0), (0.02, 500.0), (0.2, 2000.0)), unloading_stiffness=1e5,
+                          loading_damping=c)
+    m, i = _spatial(p, "site")
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    adr = m.plugin_stateadr[m.actuator_plugin[i]]
+    # push the ball along the surface's inward normal (gear (0, 0, -1) in the refsite
+    # frame) with a constant force: a steady, monotonic loading
+    rot = d.site_xmat[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "surface")].reshape(3, 3)
+    inward = -rot[:, 2]
+    d.qvel[:3] = 1.0 * inward
+    loading, damped = 0, 0
+    for _ in range(300):
+        d.xfrc_applied[1, :3] = 400.0 * inward
+        s0 = float(d.plugin_state[adr])
+        mujoco.mj_step(m, d)
+        x0, v0 = float(d.actuator_length[i]), float(d.actuator_velocity[i])
+        if x0 <= 1e-4 or v0 <= 1e-3:
+            continue
+        loading += 1
+        f = -float(d.actuator_force[i])
+        elastic = float(laws.crush_loading(p, x0)) if x0 >= s0 else laws.force(p, x0, 0.0, [s0, 0])
+        damped += f - elastic == pytest.approx(c * v0, rel=1e-9)
+    assert loading > 100, f"the ball loaded the contact on {loading} steps only"
+    assert damped == loading, f"loading damper on {damped} of {loading} loading steps"
     assert not mj_warnings.messages
 
 
