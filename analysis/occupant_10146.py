@@ -22,7 +22,11 @@ fitted parameters from that JSON instead of fitting again (a few minutes).
    (:mod:`mjcrash.calibrate.occupant_multibody`, also ``mjcrash fit --occupant
    --multibody``).
 4. Prediction: the passenger (chest X 059, deflection 065) in the mirrored seat with the
-   driver's parameters, not re-tuned; target: both peaks within 20 %.
+   driver's parameters, not re-tuned, as the dummy the test's header puts there
+   (``OCCUPANT.02``: a Hybrid III 5th female, :func:`mjcrash.calibrate.occupant_multibody.
+   test_dummy`); target: both peaks within 20 %.
+5. The model's injury criteria beside the header's summary of each dummy (``OCCUPANT``
+   HIC with its window, 3 ms chest clip, femur loads): summary values, not channels.
 """
 
 from __future__ import annotations
@@ -43,6 +47,7 @@ from mjcrash.calibrate import occupant_channel
 from mjcrash.calibrate.occupant_multibody import (
     BOUNDS,
     NAMES,
+    SEAT_OCCLOC,
     UNITS,
     MultibodyRestraint,
     chest_deflection_channel,
@@ -51,6 +56,7 @@ from mjcrash.calibrate.occupant_multibody import (
     multibody_sled,
     score_run,
     simulated_chest,
+    test_dummy,
 )
 from mjcrash.engine.occupant_reduce import run_occupant_sled
 from mjcrash.io import TestData, read_nhtsa
@@ -221,6 +227,11 @@ def main(argv: list[str]) -> int:
     injury = {seat: occupant_injury(runs[seat]) for seat in runs}
     thorax = thorax_check(hybrid_iii_50th().chest)  # type: ignore[arg-type]
     figs = figures(test, runs)
+    dummies = {seat: test_dummy(test, seat) for seat in runs}  # type: ignore[arg-type]
+    # the prediction as it was made before the header's dummy was read: the 50th male
+    as_50th = score(test, run_occupant_sled(multibody_sled(
+        test, fitted, "passenger", occupant=hybrid_iii_50th())), "passenger")
+    header = {seat: header_injury(test, seat) for seat in runs}
     d, p = scores["driver"], scores["passenger"]
     checks = {
         "driver chest X ISO/TS 18571 >= 0.8": d["iso_chest_x"] >= 0.8,
@@ -235,6 +246,7 @@ def main(argv: list[str]) -> int:
         "scores": scores, "checks": checks, "evaluations": len(history),
         "fit_seconds": t_fit, "thorax_572_34": thorax,
         "injury": {seat: {k: v for k, v in vars(inj).items()} for seat, inj in injury.items()},
+        "dummies": dummies, "header_injury": header, "passenger_as_50th": as_50th,
     }
     (REPORT / "occupant_10146.json").write_text(json.dumps(numbers, indent=2, default=float))
     lines = report_lines(numbers, figs, injury)
@@ -254,6 +266,77 @@ def near_bounds(p: Restraint, margin: float = 0.02) -> list[str]:
     return out
 
 
+def header_injury(test: TestData, seat: str) -> dict[str, float | None]:
+    """The header's summary of the dummy in ``seat`` (EV5 OCCUPANT record): HIC and its
+    window T1-T2 (s), the 3 ms chest clip (m/s^2) and the femur loads (N, compression
+    > 0); None where the header leaves a value out (0 or blank)."""
+    loc = SEAT_OCCLOC[seat]  # type: ignore[index]
+
+    def value(field: str) -> float | None:
+        text = str(test.attributes.get(f"OCCUPANT.{loc}.{field}", "")).strip()
+        try:
+            v = float(text)
+        except ValueError:
+            return None
+        return v if v != 0.0 else None
+
+    t1, t2, clip = value("T1"), value("T2"), value("CLIP3M")
+    lf, rf = value("LFEM"), value("RFEM")
+    return {"hic": value("HIC"), "t1": None if t1 is None else t1 * 1e-3,
+            "t2": None if t2 is None else t2 * 1e-3,
+            "clip3m": None if clip is None else clip * G0,
+            "femur_l": None if lf is None else -lf, "femur_r": None if rf is None else -rf}
+
+
+def hic_femur_line(n: dict, injury: dict) -> str:
+    """The misses against the header's HIC and femur loads, as measured."""
+    parts = []
+    for seat in ("driver", "passenger"):
+        test_hic = n["header_injury"][seat]["hic"]
+        model_hic = injury[seat].hic15
+        if test_hic and model_hic:
+            parts.append(f"{seat} HIC15 {model_hic:.0f} against {test_hic:.0f} "
+                         f"({model_hic / test_hic:.1f} x)")
+    femur = []
+    for seat in ("driver", "passenger"):
+        for side in ("l", "r"):
+            t = n["header_injury"][seat][f"femur_{side}"]
+            m = injury[seat].femur.get(f"femur_{side}")
+            if t and m is not None:
+                femur.append(m / t)
+    return ("* **HIC and femurs (header values).** " + "; ".join(parts) + ". The head "
+            "meets the airbag's upper part through a law fitted to the chest channels "
+            "only, so its HIC is not calibrated; the femur loads come out at "
+            f"{min(femur):.2f}-{max(femur):.2f} of the test's: this car's knee restraint is "
+            "a knee airbag (header RESTRAINT KNE), the model's a generic bolster law whose "
+            "scale the fit sets from the chest alone, and the lower legs leave the toe pan "
+            "(above), so the legs carry less of the deceleration than the dummy's did.")
+
+
+def header_rows(n: dict, injury: dict) -> list[str]:
+    """Rows of the model's criteria beside the header's summary (n["header_injury"])."""
+    def fmt(v: float | None, scale: float, digits: int) -> str:
+        return "-" if v is None else f"{v * scale:.{digits}f}"
+
+    rows = []
+    for label, model_key, test_key, scale, digits in (
+            ("HIC15", "hic15", "hic", 1.0, 0),
+            ("chest 3 ms clip (g)", "chest_3ms", "clip3m", 1 / G0, 1),
+            ("femur compression left (kN)", "femur_l", "femur_l", 1e-3, 2),
+            ("femur compression right (kN)", "femur_r", "femur_r", 1e-3, 2)):
+        cells = []
+        for seat in ("driver", "passenger"):
+            inj = injury[seat]
+            mv = inj.femur.get(model_key) if model_key.startswith("femur") else \
+                getattr(inj, model_key)
+            if model_key == "chest_3ms" and mv is not None:
+                mv = abs(mv)
+            cells += [fmt(mv, scale, digits), fmt(n["header_injury"][seat][test_key], scale,
+                                                  digits)]
+        rows.append(f"| {label} | " + " | ".join(cells) + " |")
+    return rows
+
+
 def _pct(x: float) -> str:
     return f"{100 * x:+.1f} %"
 
@@ -262,14 +345,17 @@ def report_lines(n: dict, figs: list[str], injury: dict) -> list[str]:
     d, p = n["scores"]["driver"], n["scores"]["passenger"]
     th = n["thorax_572_34"]
     out = [
-        ("# NHTSA 10146: the multibody Hybrid III 50th, calibrated on the driver, "
-         "predicting the passenger"),
+        ("# NHTSA 10146: the multibody Hybrid III, calibrated on the driver, predicting "
+         "the passenger"),
         "",
         ("Generated by `analysis/occupant_10146.py` (2018 Toyota Camry, 57 km/h full "
-         "frontal rigid barrier). The occupant (`mjcrash.model.occupant.hybrid_iii_50th`) "
-         "rides a sled driven by the test's cabin pulse (crossmember X 093/094 mean, CFC "
-         "60) in `frontal_interior` (seat, floor, toe pan, knee bolster, airbag, 3-point "
-         "belt with retractor pretensioner and load limiter, lap pretensioner)."),
+         "frontal rigid barrier). Each occupant is the dummy the test's header puts in its "
+         f"seat (driver: `{n['dummies']['driver']}`, passenger: "
+         f"`{n['dummies']['passenger']}`, from `OCCUPANT.01` / `.02` DUMSIZ, "
+         "`mjcrash.model.occupant`), on a sled driven by the test's cabin pulse "
+         "(crossmember X 093/094 mean, CFC 60) in `frontal_interior` (seat, floor, toe "
+         "pan, knee bolster, airbag, 3-point belt with retractor pretensioner and load "
+         "limiter, lap pretensioner)."),
         "",
         "## Acceptance",
         "",
@@ -300,7 +386,8 @@ def report_lines(n: dict, figs: list[str], injury: dict) -> list[str]:
         "|---|---|",
         *_fmt(Restraint(**n["fitted"])),
         "",
-        "## Passenger (predicted with the driver's parameters)",
+        (f"## Passenger (`{n['dummies']['passenger']}`, predicted with the driver's "
+         "parameters)"),
         "",
         "| quantity | model | test | error |",
         "|---|---|---|---|",
@@ -309,6 +396,16 @@ def report_lines(n: dict, figs: list[str], injury: dict) -> list[str]:
         (f"| chest deflection peak (mm) | {p['deflection_sim'] * 1e3:.1f} | "
          f"{p['deflection_test'] * 1e3:.1f} | {_pct(p['deflection_error'])} |"),
         f"| ISO/TS 18571 chest X | {p['iso_chest_x']:.3f} | | |",
+        "",
+        "## Against the header's injury summary",
+        "",
+        ("The EV5 header's OCCUPANT record summarises each dummy (no channels of these "
+         "are in the shared data): HIC over its window T1-T2 (15 ms here: HIC15), the "
+         "3 ms chest clip and the femur loads. The model's, beside them:"),
+        "",
+        "| quantity | driver model | driver test | passenger model | passenger test |",
+        "|---|---|---|---|---|",
+        *header_rows(n, injury),
         "",
         "## Injury criteria (model)",
         "",
@@ -343,16 +440,19 @@ def report_lines(n: dict, figs: list[str], injury: dict) -> list[str]:
         "",
         "## Where it misses, and why",
         "",
-        (f"* **Passenger chest deflection** ({_pct(p['deflection_error'])}). The passenger "
-         "runs in the driver's seat mirrored, with the driver's restraint parameters, on "
-         "the same pulse: the only difference the model sees is the side of the D-ring and "
-         "buckle, and the occupant and restraint are left-right symmetric, so it predicts "
-         "the driver's deflection. The test's passenger deflects "
+        (f"* **The passenger is a smaller dummy.** The test's passenger deflects "
          f"{100 * (1 - p['deflection_test'] / d['deflection_test']):.0f} % less than its "
-         "driver: a dash-mounted passenger airbag (larger, vented differently, no steering "
-         "column behind it) and a passenger belt of its own (load limiter level, D-ring "
-         "height) are the likely reasons; nothing in the shared data gives them, so the "
-         "prediction does not guess them."),
+         "driver. The header says why: the passenger is a Hybrid III 5th female (49 kg), "
+         "the driver a 50th male (78 kg). Run as the 50th male, the passenger prediction "
+         f"missed its deflection by {_pct(n['passenger_as_50th']['deflection_error'])} "
+         f"(chest X {_pct(n['passenger_as_50th']['chest_peak_error'])}); as the 5th "
+         f"female, by {_pct(p['deflection_error'])} (chest X "
+         f"{_pct(p['chest_peak_error'])}). The 5th female model is the 50th's layout "
+         "with the 5th's published segment weights and lengths and stiffnesses scaled as "
+         "the Hybrid III family was scaled (Mertz et al.); its thorax is not checked "
+         "against its own 572.134 corridor here. The passenger's restraint keeps the "
+         "driver's fitted parameters: its real airbag is dash-mounted and its belt its "
+         "own, which the shared data does not describe."),
         ("* **Chest deflection after the peak.** The model's sternum returns on its spring "
          "and damper within 30 ms; the Hybrid III's ribs (steel with bonded damping "
          "material) recover slowly, and the test still shows about 10 mm at 140 ms. Hence "
@@ -376,9 +476,10 @@ def report_lines(n: dict, figs: list[str], injury: dict) -> list[str]:
          "the model has no pedal or footwell wall ahead of the feet, a regularised foot "
          "friction, and no constant-torque friction in the knees as the dummy's joints "
          "have. The knee bolster still loads the knees (femur forces in the table)."),
-        ("* **Not checked against the test:** head acceleration and HIC, femur and belt "
-         "forces, excursions. The shared 10146 data holds only the chest channels of the "
-         "dummies; those criteria are the model's, not validated. The seat is frictional "
+        hic_femur_line(n, injury),
+        ("* **Head, femurs, belts.** Only the header's summary values (table above) check "
+         "HIC and the femur loads; the shared data holds no head, femur or belt channel, "
+         "so their histories and the excursions are the model's alone. The seat is frictional "
          "foam over a stiffening seat pan, gravity is off (the occupant starts unloaded on "
          "its seat), and the lap belt's downward pull loads the cushion heavily: the seat "
          "cushion force in the restraint plot is likely too high."),

@@ -30,7 +30,7 @@ import numpy as np
 from .. import pulse
 from ..io import Channel, TestData
 from ..model import TablePulse
-from ..model.occupant import hybrid_iii_50th
+from ..model.occupant import Occupant, hybrid_iii_5th, hybrid_iii_50th
 from ..model.occupant_sled import OccupantSled, frontal_interior
 from ..model.restraint import Interior
 from ..result import Result
@@ -57,6 +57,7 @@ __all__ = [
     "objective",
     "score_run",
     "simulated_chest",
+    "test_dummy",
     "write_occupant_scene",
 ]
 
@@ -134,10 +135,39 @@ def interior_options(p: MultibodyRestraint) -> dict[str, float]:
             "head_airbag_scale": p.head_airbag_scale}
 
 
-def multibody_interior(p: MultibodyRestraint, seat: Seat = "driver") -> Interior:
-    """The frontal interior of ``p`` around the Hybrid III 50th, belt outboard on the
-    left (driver) or right (passenger)."""
-    return frontal_interior(hybrid_iii_50th(), outboard="left" if seat == "driver" else "right",
+#: NHTSA OCCUPANT.OCCLOC of each front seat
+SEAT_OCCLOC = {"driver": "01", "passenger": "02"}
+#: the occupant model (a key of mjcrash.model.occupant_sled.OCCUPANT_MODELS) of each
+#: Hybrid III size in NHTSA's OCCUPANT.DUMSIZ
+DUMMY_MODELS = {"50": "hybrid_iii_50th", "05": "hybrid_iii_5th"}
+_DUMMY_BUILDERS = {"hybrid_iii_50th": hybrid_iii_50th, "hybrid_iii_5th": hybrid_iii_5th}
+
+
+def test_dummy(test: TestData, seat: Seat) -> str:
+    """The occupant model of the dummy ``test`` put in ``seat``: its header's
+    ``OCCUPANT.<OCCLOC>.OCCTYP`` (H3, the Hybrid III) and ``DUMSIZ`` (50: the 50th male,
+    "hybrid_iii_50th"; 05: the 5th female, "hybrid_iii_5th", the NCAP front passenger
+    since 2011). A header without the record gives the 50th male; another dummy is a
+    ValueError naming the field."""
+    loc = SEAT_OCCLOC[seat]
+    kind = test.attributes.get(f"OCCUPANT.{loc}.OCCTYP")
+    size = test.attributes.get(f"OCCUPANT.{loc}.DUMSIZ")
+    if kind is None and size is None:
+        return "hybrid_iii_50th"
+    if str(kind).strip().upper() != "H3" or str(size).strip() not in DUMMY_MODELS:
+        raise ValueError(
+            f"test {test.test_number}: OCCUPANT.{loc} (the {seat}) is OCCTYP = {kind!r}, "
+            f"DUMSIZ = {size!r}: the multibody occupant models the Hybrid III (OCCTYP H3) "
+            f"of DUMSIZ {' or '.join(DUMMY_MODELS)} only")
+    return DUMMY_MODELS[str(size).strip()]
+
+
+def multibody_interior(p: MultibodyRestraint, seat: Seat = "driver",
+                       occupant: Occupant | None = None) -> Interior:
+    """The frontal interior of ``p`` around ``occupant`` (default the Hybrid III 50th),
+    belt outboard on the left (driver) or right (passenger)."""
+    occ = occupant if occupant is not None else hybrid_iii_50th()
+    return frontal_interior(occ, outboard="left" if seat == "driver" else "right",
                             **interior_options(p))
 
 
@@ -176,11 +206,13 @@ def cabin_pulse(test: TestData, channels: Sequence[int] | None = None, *,
 
 
 def multibody_sled(test: TestData, p: MultibodyRestraint, seat: Seat = "driver", *,
-                   sled_pulse: TablePulse | None = None) -> OccupantSled:
-    """The Hybrid III 50th in ``seat`` on the test's cabin pulse (``sled_pulse``,
-    default :func:`cabin_pulse`) from its impact speed, restrained by ``p``, run over
-    :data:`WINDOW`."""
-    return OccupantSled(occupant=hybrid_iii_50th(), interior=multibody_interior(p, seat),
+                   sled_pulse: TablePulse | None = None,
+                   occupant: Occupant | None = None) -> OccupantSled:
+    """``occupant`` (default the test's own dummy in ``seat``, :func:`test_dummy`) in
+    ``seat`` on the test's cabin pulse (``sled_pulse``, default :func:`cabin_pulse`)
+    from its impact speed, restrained by ``p``, run over :data:`WINDOW`."""
+    occ = occupant if occupant is not None else _DUMMY_BUILDERS[test_dummy(test, seat)]()
+    return OccupantSled(occupant=occ, interior=multibody_interior(p, seat, occ),
                         pulse=sled_pulse if sled_pulse is not None else cabin_pulse(test),
                         speed=float(test.vehicle.speed), duration=WINDOW[1],
                         title=f"test {test.test_number} {seat}")
@@ -494,23 +526,25 @@ def occupant_scene_toml(fit: MultibodyFit, header: Sequence[str] = ()) -> str:
     """The fitted occupant as the short occupant-sled scene form
     (:func:`mjcrash.io.scenefile.load` reads it back to ``fit.scenario``, exactly):
     ``[scenario]`` type "occupant_sled", title, duration, output rate and speed;
-    ``[occupant] model = "hybrid_iii_50th"``; ``[interior] preset`` (the seat) with the
-    fitted :func:`interior_options`; ``[pulse]`` type "table" with the cabin pulse
-    (``time_unit = "s"``, ``accel_unit = "m/s^2"``). Quantities are written in SI with
-    their units and every digit. ``header``: comment lines at the top."""
+    ``[occupant] model`` (the fitted dummy's, :data:`DUMMY_MODELS`); ``[interior]
+    preset`` (the seat) with the fitted :func:`interior_options`; ``[pulse]`` type
+    "table" with the cabin pulse (``time_unit = "s"``, ``accel_unit = "m/s^2"``).
+    Quantities are written in SI with their units and every digit. ``header``: comment
+    lines at the top."""
     from ..model.occupant_sled import INTERIOR_OPTIONS
 
     sc = fit.scenario
     assert isinstance(sc.pulse, TablePulse)
     lines = [f"# {line}".rstrip() for text in header for line in text.splitlines()]
+    model = next(k for k, make in _DUMMY_BUILDERS.items() if make().name == sc.occupant.name)
     lines += ["# mjcrash occupant scene (mjcrash fit --occupant --multibody): the multibody",
-              "# Hybrid III 50th on the test's cabin pulse, restraint parameters fitted", "",
+              f"# {model} on the test's cabin pulse, restraint parameters fitted", "",
               "[scenario]", 'type = "occupant_sled"',
               f"title = {_toml_string(sc.title)}",
               f"duration = {_quantity(sc.duration, 'time')}",
               f"output_rate = {_quantity(sc.output_rate, 'frequency')}",
               f"speed = {_quantity(sc.speed, 'velocity')}", "",
-              "[occupant]", 'model = "hybrid_iii_50th"', "",
+              "[occupant]", f'model = "{model}"', "",
               "[interior]", f'preset = "{fit.seat}"']
     for key, value in interior_options(fit.restraint).items():
         lines.append(f"{key} = {_quantity(value, INTERIOR_OPTIONS[key])}")

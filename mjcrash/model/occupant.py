@@ -382,97 +382,174 @@ def hybrid_iii_50th(*, posture: Posture | None = None, chest: Chest | None = Non
     thigh_<side> (hip joint) and femur_<side> (welded), lower legs and feet (ankle
     hinge). The sternum (``chest``) is a slide body on the torso.
     """
-    ch = chest if chest is not None else Chest()
-    m = {k: v * LB for k, v in H3_WEIGHT_LB.items()}
-    sites_pelvis = (Site(name="pelvis_cg", pos=(-0.03, 0.0, 0.06)),
-                    Site(name="asis_l", pos=(0.07, 0.12, 0.09)),
-                    Site(name="asis_r", pos=(0.07, -0.12, 0.09)))
+    return _hybrid_iii(H3_WEIGHT_LB, trunk=1.0, limb=1.0, head=H3_HEAD_AXES,
+                       foot_mass=FOOT_MASS, chest=chest if chest is not None else Chest(),
+                       posture=posture, arms=arms, name=name)
+
+
+#: Hybrid III 5th female segment weights (lb; NHTSA, "Hybrid III 5th Percentile
+#: Female", segment and assembly weights, total 108.03 lb = 49.0 kg); per side for limbs
+H3_5F_WEIGHT_LB = {
+    "head": 8.23, "neck": 2.0, "upper_torso": 26.5, "lower_torso": 29.2,
+    "upper_arm": 5.2 / 2, "lower_arm_hand": 5.2 / 2, "upper_leg": 13.8 / 2,
+    "lower_leg_foot": 17.9 / 2,
+}
+#: m, the heads' semi-axes (depth, breadth, height): the 50th's 196 x 155 mm; the 5th
+#: female's head depth 7.2 in and width 5.6 in (same source), its height by the trunk scale
+H3_HEAD_AXES: Vec3 = (0.098, 0.0775, 0.11)
+#: the 5th female's length scales against the 50th (same source): trunk, neck and head
+#: by the erect sitting height 31.0 / 34.8 in, limbs by the stature 59.1 / 69.0 in
+H3_5F_TRUNK = 31.0 / 34.8
+H3_5F_LIMB = 59.1 / 69.0
+
+
+def hybrid_iii_5th(*, posture: Posture | None = None, chest: Chest | None = None,
+                   arms: bool = True, name: str = "hybrid3_05f") -> Occupant:
+    """The Hybrid III 5th percentile female (49 CFR 572 Subpart O), the NCAP front
+    passenger since 2011: :func:`hybrid_iii_50th`'s segments with the 5th female's
+    segment weights (:data:`H3_5F_WEIGHT_LB`) and head, its lengths scaled by
+    :data:`H3_5F_TRUNK` (trunk, neck, head) and :data:`H3_5F_LIMB` (arms, legs), and
+    the stiffnesses scaled as Mertz et al. scaled the Hybrid III family (SAE 890756,
+    "Size, weight and biomechanical impact response requirements for adult size small
+    female and large male dummies": the same materials, so a force-deflection
+    stiffness goes as the length scale L, a joint's moment stiffness as L^3, damping
+    as L^2 and L^4, times as L). The chest: stiffness x L, damping x L^2, travel and
+    geometry x L, sternum mass by the upper torsos' weights. These scalings are the
+    model's estimate of the dummy, not its calibration data: the thorax is not
+    checked against the 5th female's own pendulum corridor (49 CFR 572.134) here.
+    """
+    t = H3_5F_TRUNK
+    if chest is None:
+        c = Chest()
+        chest = Chest(origin=tuple(t * x for x in c.origin),  # type: ignore[arg-type]
+                      sternum_mass=c.sternum_mass * H3_5F_WEIGHT_LB["upper_torso"]
+                      / H3_WEIGHT_LB["upper_torso"],
+                      stiffness=c.stiffness * t, damping=c.damping * t * t,
+                      max_deflection=c.max_deflection * t, stop_stiffness=c.stop_stiffness * t,
+                      sphere_radius=c.sphere_radius * t)
+    head = (0.5 * 7.2 * 0.0254, 0.5 * 5.6 * 0.0254, H3_HEAD_AXES[2] * t)
+    return _hybrid_iii(H3_5F_WEIGHT_LB, trunk=t, limb=H3_5F_LIMB, head=head,
+                       foot_mass=FOOT_MASS * H3_5F_LIMB ** 3, chest=chest, posture=posture,
+                       arms=arms, name=name)
+
+
+def _hybrid_iii(weights_lb: dict[str, float], *, trunk: float, limb: float, head: Vec3,
+                foot_mass: float, chest: Chest, posture: Posture | None, arms: bool,
+                name: str) -> Occupant:
+    """The Hybrid III segments of the 50th male's layout, lengths scaled by ``trunk``
+    (pelvis, torso, neck) and ``limb`` (arms, legs), ``head`` the head's semi-axes
+    (m); joint stiffnesses scale with the cube of their segment's length scale,
+    joint damping with its fourth power (see :func:`hybrid_iii_5th`)."""
+    ch = chest
+    m = {k: v * LB for k, v in weights_lb.items()}
+
+    def T(*v: float) -> Vec3:  # noqa: N802 - a trunk length
+        return tuple(trunk * x for x in v)  # type: ignore[return-value]
+
+    def L(*v: float) -> Vec3:  # noqa: N802 - a limb length
+        return tuple(limb * x for x in v)  # type: ignore[return-value]
+
+    def joint(scale: float, **kw: object) -> Joint:
+        for key in ("stiffness", "stop_stiffness"):
+            if key in kw:
+                kw[key] = float(kw[key]) * scale ** 3  # type: ignore[arg-type]
+        if "damping" in kw:
+            kw["damping"] = float(kw["damping"]) * scale ** 4  # type: ignore[arg-type]
+        return Joint(**kw)  # type: ignore[arg-type]
+
+    t, lm = trunk, limb
+    sites_pelvis = (Site(name="pelvis_cg", pos=T(-0.03, 0.0, 0.06)),
+                    Site(name="asis_l", pos=T(0.07, 0.12, 0.09)),
+                    Site(name="asis_r", pos=T(0.07, -0.12, 0.09)))
     pelvis = Segment(
         name="pelvis", parent=None, mass=m["lower_torso"],
-        inertia=_box(m["lower_torso"], 0.22, 0.36, 0.28), com=(-0.03, 0.0, 0.06),
-        sites=sites_pelvis, size=(0.11, 0.18, 0.12),
-        spheres=(Sphere(name="buttock_l", pos=(-0.04, 0.07, -0.04), radius=0.06),
-                 Sphere(name="buttock_r", pos=(-0.04, -0.07, -0.04), radius=0.06),
-                 Sphere(name="pelvis_back", pos=(-0.09, 0.0, 0.08), radius=0.05)))
+        inertia=_box(m["lower_torso"], *T(0.22, 0.36, 0.28)), com=T(-0.03, 0.0, 0.06),
+        sites=sites_pelvis, size=T(0.11, 0.18, 0.12),
+        spheres=(Sphere(name="buttock_l", pos=T(-0.04, 0.07, -0.04), radius=0.06 * t),
+                 Sphere(name="buttock_r", pos=T(-0.04, -0.07, -0.04), radius=0.06 * t),
+                 Sphere(name="pelvis_back", pos=T(-0.09, 0.0, 0.08), radius=0.05 * t)))
     m_torso = m["upper_torso"] - ch.sternum_mass
     torso = Segment(
-        name="torso", parent="pelvis", mass=m_torso, inertia=_box(m_torso, 0.24, 0.40, 0.36),
-        com=(0.02, 0.0, 0.15), origin=(-0.04, 0.0, 0.18), size=(0.11, 0.18, 0.17),
-        joints=(Joint(name="lumbar_flexion", axis="y", stiffness=1000.0, damping=10.0,
+        name="torso", parent="pelvis", mass=m_torso,
+        inertia=_box(m_torso, *T(0.24, 0.40, 0.36)),
+        com=T(0.02, 0.0, 0.15), origin=T(-0.04, 0.0, 0.18), size=T(0.11, 0.18, 0.17),
+        joints=(joint(t, name="lumbar_flexion", axis="y", stiffness=1000.0, damping=10.0,
                       lower=-0.35, upper=0.35, stop_stiffness=5000.0),
-                Joint(name="lumbar_lateral", axis="x", stiffness=600.0, damping=10.0),
-                Joint(name="lumbar_torsion", axis="z", stiffness=400.0, damping=10.0)),
-        sites=(Site(name="chest_accel", pos=(0.0, 0.0, 0.14)),
-               Site(name="clavicle_l", pos=(0.07, 0.10, 0.27)),
-               Site(name="clavicle_r", pos=(0.07, -0.10, 0.27)),
-               Site(name="rib_l", pos=(0.13, 0.11, 0.04)),
-               Site(name="rib_r", pos=(0.13, -0.11, 0.04))),
-        spheres=(Sphere(name="back_upper", pos=(-0.05, 0.0, 0.22), radius=0.06),
-                 Sphere(name="back_lower", pos=(-0.05, 0.0, 0.05), radius=0.06)))
+                joint(t, name="lumbar_lateral", axis="x", stiffness=600.0, damping=10.0),
+                joint(t, name="lumbar_torsion", axis="z", stiffness=400.0, damping=10.0)),
+        sites=(Site(name="chest_accel", pos=T(0.0, 0.0, 0.14)),
+               Site(name="clavicle_l", pos=T(0.07, 0.10, 0.27)),
+               Site(name="clavicle_r", pos=T(0.07, -0.10, 0.27)),
+               Site(name="rib_l", pos=T(0.13, 0.11, 0.04)),
+               Site(name="rib_r", pos=T(0.13, -0.11, 0.04))),
+        spheres=(Sphere(name="back_upper", pos=T(-0.05, 0.0, 0.22), radius=0.06 * t),
+                 Sphere(name="back_lower", pos=T(-0.05, 0.0, 0.05), radius=0.06 * t)))
     neck = Segment(
-        name="neck", parent="torso", mass=m["neck"], inertia=_rod(m["neck"], 0.045, 0.12),
-        com=(0.0, 0.0, 0.06), origin=(0.0, 0.0, 0.28), size=(0.04, 0.04, 0.06),
-        joints=(Joint(name="lower_neck_flexion", axis="y", stiffness=160.0, damping=1.5,
+        name="neck", parent="torso", mass=m["neck"],
+        inertia=_rod(m["neck"], 0.045 * t, 0.12 * t),
+        com=T(0.0, 0.0, 0.06), origin=T(0.0, 0.0, 0.28), size=T(0.04, 0.04, 0.06),
+        joints=(joint(t, name="lower_neck_flexion", axis="y", stiffness=160.0, damping=1.5,
                       lower=-1.0, upper=0.8, stop_stiffness=600.0),
-                Joint(name="lower_neck_lateral", axis="x", stiffness=160.0, damping=1.5)))
-    head = Segment(
+                joint(t, name="lower_neck_lateral", axis="x", stiffness=160.0, damping=1.5)))
+    head_seg = Segment(
         name="head", parent="neck", mass=m["head"],
-        inertia=_ellipsoid(m["head"], 0.098, 0.0775, 0.11), com=(0.02, 0.0, 0.05),
-        origin=(0.0, 0.0, 0.12), size=(0.098, 0.0775, 0.11),
-        joints=(Joint(name="upper_neck_flexion", axis="y", stiffness=160.0, damping=1.5,
+        inertia=_ellipsoid(m["head"], *head), com=T(0.02, 0.0, 0.05),
+        origin=T(0.0, 0.0, 0.12), size=head,
+        joints=(joint(t, name="upper_neck_flexion", axis="y", stiffness=160.0, damping=1.5,
                       lower=-1.0, upper=0.8, stop_stiffness=600.0),),
-        sites=(Site(name="head_cg", pos=(0.02, 0.0, 0.05)),),
-        spheres=(Sphere(name="head", pos=(0.02, 0.0, 0.05), radius=0.09),))
-    segments = [pelvis, torso, neck, head]
+        sites=(Site(name="head_cg", pos=T(0.02, 0.0, 0.05)),),
+        spheres=(Sphere(name="head", pos=T(0.02, 0.0, 0.05), radius=0.09 * t),))
+    segments = [pelvis, torso, neck, head_seg]
 
     def arm(side: str, sign: float) -> list[Segment]:
         upper = Segment(
             name=f"upper_arm_{side}", parent="torso", mass=m["upper_arm"],
-            inertia=_rod(m["upper_arm"], 0.045, 0.29), com=(0.0, 0.0, -0.13),
-            origin=(0.0, sign * 0.17, 0.23), size=(0.045, 0.045, 0.145),
-            joints=(Joint(name=f"shoulder_flexion_{side}", axis="y", stiffness=10.0,
+            inertia=_rod(m["upper_arm"], 0.045 * lm, 0.29 * lm), com=L(0.0, 0.0, -0.13),
+            origin=T(0.0, sign * 0.17, 0.23), size=L(0.045, 0.045, 0.145),
+            joints=(joint(lm, name=f"shoulder_flexion_{side}", axis="y", stiffness=10.0,
                           damping=2.0),
-                    Joint(name=f"shoulder_abduction_{side}", axis="x", stiffness=10.0,
+                    joint(lm, name=f"shoulder_abduction_{side}", axis="x", stiffness=10.0,
                           damping=2.0)))
         lower = Segment(
             name=f"lower_arm_{side}", parent=f"upper_arm_{side}", mass=m["lower_arm_hand"],
-            inertia=_rod(m["lower_arm_hand"], 0.035, 0.40), com=(0.0, 0.0, -0.16),
-            origin=(0.0, 0.0, -0.29), size=(0.035, 0.035, 0.2),
-            joints=(Joint(name=f"elbow_{side}", axis="y", stiffness=5.0, damping=1.0,
+            inertia=_rod(m["lower_arm_hand"], 0.035 * lm, 0.40 * lm), com=L(0.0, 0.0, -0.16),
+            origin=L(0.0, 0.0, -0.29), size=L(0.035, 0.035, 0.2),
+            joints=(joint(lm, name=f"elbow_{side}", axis="y", stiffness=5.0, damping=1.0,
                           lower=-1.2, upper=1.2, stop_stiffness=300.0),))
         return [upper, lower]
 
     def leg(side: str, sign: float) -> list[Segment]:
         half = m["upper_leg"] / 2
         thigh = Segment(
-            name=f"thigh_{side}", parent="pelvis", mass=half, inertia=_rod(half, 0.07, 0.19),
-            com=(0.0, 0.0, -0.10), origin=(0.0, sign * 0.085, 0.0), size=(0.07, 0.07, 0.095),
-            joints=(Joint(name=f"hip_flexion_{side}", axis="y", stiffness=100.0, damping=5.0,
+            name=f"thigh_{side}", parent="pelvis", mass=half,
+            inertia=_rod(half, 0.07 * lm, 0.19 * lm),
+            com=L(0.0, 0.0, -0.10), origin=T(0.0, sign * 0.085, 0.0), size=L(0.07, 0.07, 0.095),
+            joints=(joint(lm, name=f"hip_flexion_{side}", axis="y", stiffness=100.0, damping=5.0,
                           lower=-0.61, upper=0.61, stop_stiffness=2000.0),
-                    Joint(name=f"hip_abduction_{side}", axis="x", stiffness=200.0,
+                    joint(lm, name=f"hip_abduction_{side}", axis="x", stiffness=200.0,
                           damping=5.0)),
-            spheres=(Sphere(name=f"thigh_{side}", pos=(-0.04, 0.0, -0.12), radius=0.06),))
+            spheres=(Sphere(name=f"thigh_{side}", pos=L(-0.04, 0.0, -0.12), radius=0.06 * lm),))
         femur = Segment(
             name=f"femur_{side}", parent=f"thigh_{side}", mass=half,
-            inertia=_rod(half, 0.07, 0.19), com=(0.0, 0.0, -0.10), origin=(0.0, 0.0, -0.19),
-            size=(0.07, 0.07, 0.095),
-            sites=(Site(name=f"knee_{side}", pos=(0.0, 0.0, -0.19)),),
-            spheres=(Sphere(name=f"knee_{side}", pos=(0.0, 0.0, -0.22), radius=0.06),))
-        m_shank = m["lower_leg_foot"] - FOOT_MASS
+            inertia=_rod(half, 0.07 * lm, 0.19 * lm), com=L(0.0, 0.0, -0.10),
+            origin=L(0.0, 0.0, -0.19), size=L(0.07, 0.07, 0.095),
+            sites=(Site(name=f"knee_{side}", pos=L(0.0, 0.0, -0.19)),),
+            spheres=(Sphere(name=f"knee_{side}", pos=L(0.0, 0.0, -0.22), radius=0.06 * lm),))
+        m_shank = m["lower_leg_foot"] - foot_mass
         lower = Segment(
             name=f"lower_leg_{side}", parent=f"femur_{side}", mass=m_shank,
-            inertia=_rod(m_shank, 0.05, 0.42), com=(0.0, 0.0, -0.20), origin=(0.0, 0.0, -0.19),
-            size=(0.05, 0.05, 0.21),
-            joints=(Joint(name=f"knee_{side}", axis="y", stiffness=20.0, damping=2.0,
+            inertia=_rod(m_shank, 0.05 * lm, 0.42 * lm), com=L(0.0, 0.0, -0.20),
+            origin=L(0.0, 0.0, -0.19), size=L(0.05, 0.05, 0.21),
+            joints=(joint(lm, name=f"knee_{side}", axis="y", stiffness=20.0, damping=2.0,
                           lower=-1.0, upper=1.0, stop_stiffness=1000.0),))
         foot = Segment(
-            name=f"foot_{side}", parent=f"lower_leg_{side}", mass=FOOT_MASS,
-            inertia=_box(FOOT_MASS, 0.26, 0.10, 0.08), com=(0.05, 0.0, -0.04),
-            origin=(0.0, 0.0, -0.42), size=(0.13, 0.05, 0.04),
-            joints=(Joint(name=f"ankle_{side}", axis="y", stiffness=50.0, damping=1.0,
+            name=f"foot_{side}", parent=f"lower_leg_{side}", mass=foot_mass,
+            inertia=_box(foot_mass, *L(0.26, 0.10, 0.08)), com=L(0.05, 0.0, -0.04),
+            origin=L(0.0, 0.0, -0.42), size=L(0.13, 0.05, 0.04),
+            joints=(joint(lm, name=f"ankle_{side}", axis="y", stiffness=50.0, damping=1.0,
                           lower=-0.5, upper=0.5, stop_stiffness=500.0),),
-            spheres=(Sphere(name=f"heel_{side}", pos=(-0.04, 0.0, -0.045), radius=0.035),
-                     Sphere(name=f"toe_{side}", pos=(0.15, 0.0, -0.055), radius=0.025)))
+            spheres=(Sphere(name=f"heel_{side}", pos=L(-0.04, 0.0, -0.045), radius=0.035 * lm),
+                     Sphere(name=f"toe_{side}", pos=L(0.15, 0.0, -0.055), radius=0.025 * lm)))
         return [thigh, femur, lower, foot]
 
     if arms:

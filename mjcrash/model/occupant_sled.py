@@ -25,7 +25,7 @@ from typing import ClassVar
 import numpy as np
 
 from .meta import FLAG, quantity
-from .occupant import Occupant, hybrid_iii_50th, site_positions, sphere_positions
+from .occupant import Occupant, hybrid_iii_5th, hybrid_iii_50th, site_positions, sphere_positions
 from .occupant_checks import Vec3, fail, number, vec
 from .occupant_door import Door
 from .pulses import PULSE_TYPES, Pulse
@@ -278,7 +278,7 @@ def passenger_interior(occupant: Occupant | None = None, **options: object) -> I
 
 
 #: the occupant models a scene file names (``[occupant] model = ...``)
-OCCUPANT_MODELS = {"hybrid_iii_50th": hybrid_iii_50th}
+OCCUPANT_MODELS = {"hybrid_iii_50th": hybrid_iii_50th, "hybrid_iii_5th": hybrid_iii_5th}
 #: the interiors a scene file names (``[interior] preset = ...``)
 INTERIORS = {"driver": driver_interior, "passenger": passenger_interior}
 #: the options of :func:`frontal_interior` a scene file may set in ``[interior]``, with

@@ -185,3 +185,27 @@ def test_cli_fits_and_writes_the_occupant_scene(tmp_path, capsys, nhtsa) -> None
     assert isinstance(sc, OccupantSled) and sc.duration == pytest.approx(0.14)
     # the vehicle scene has no 1-D occupant: the multibody one replaces it
     assert scenefile.load(out).kind == "rigid_barrier"
+
+
+def test_test_dummy_reads_the_header(nhtsa) -> None:
+    """NHTSA 10146 seats a Hybrid III 50th male driver and a 5th female passenger
+    (OCCUPANT DUMSIZ 50 and 05); multibody_sled puts each seat's own dummy in it."""
+    assert OM.test_dummy(nhtsa, "driver") == "hybrid_iii_50th"
+    assert OM.test_dummy(nhtsa, "passenger") == "hybrid_iii_5th"
+    sled = OM.multibody_sled(nhtsa, OM.MultibodyRestraint(), "passenger")
+    assert sled.occupant.name == "hybrid3_05f"
+    assert sled.occupant.mass == pytest.approx(108.03 * 0.45359237, rel=1e-12)
+
+
+def test_test_dummy_refuses_a_dummy_it_has_no_model_of(nhtsa) -> None:
+    from dataclasses import replace
+
+    attrs = dict(nhtsa.attributes)
+    attrs["OCCUPANT.02.DUMSIZ"] = "95"
+    other = replace(nhtsa, attributes=attrs)
+    with pytest.raises(ValueError, match=r"OCCUPANT\.02 \(the passenger\) is OCCTYP = 'H3', "
+                                         r"DUMSIZ = '95'.*DUMSIZ 50 or 05 only"):
+        OM.test_dummy(other, "passenger")
+    bare = replace(nhtsa, attributes={k: v for k, v in attrs.items()
+                                      if not k.startswith("OCCUPANT.")})
+    assert OM.test_dummy(bare, "passenger") == "hybrid_iii_50th", "no record: the 50th"

@@ -34,3 +34,25 @@ def test_table_is_made_of_the_numbers_file():
     # the table's first model column is the calibrated model's numbers, as measured
     assert f"{fit['peak_deceleration_g']:.1f} g at {fit['peak_time_ms']:.1f} ms" in \
         table.read_text(encoding="utf-8")
+
+
+def test_occupant_report_is_its_numbers_and_backs_the_readme() -> None:
+    """analysis/occupant_10146.py's report shows its numbers file's checks, and the
+    README's claim (the passenger, the test's own 5th female, predicted within 20 %)
+    is what that file measured."""
+    numbers = REPORT / "occupant_10146.json"
+    if not numbers.is_file():
+        pytest.skip("run analysis/occupant_10146.py first")
+    n = json.loads(numbers.read_text(encoding="utf-8"))
+    report = (REPORT / "occupant_10146.md").read_text(encoding="utf-8")
+    for check, ok in n["checks"].items():
+        assert f"| {check} | {'pass' if ok else '**miss**'} |" in report, check
+    p = n["scores"]["passenger"]
+    assert n["checks"]["passenger chest deflection peak within 20 %"] == \
+        (abs(p["deflection_error"]) <= 0.20)
+    readme = (REPORT.parents[1] / "README.md").read_text(encoding="utf-8")
+    claim = "passenger's chest X and chest deflection peaks within 20 %"
+    assert (claim in readme) == (n["dummies"]["passenger"] == "hybrid_iii_5th" and
+                                 n["checks"]["passenger chest X peak within 20 %"] and
+                                 n["checks"]["passenger chest deflection peak within 20 %"]), \
+        "the README's passenger claim and the report disagree"
