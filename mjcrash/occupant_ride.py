@@ -76,6 +76,7 @@ from .model.occupant_door import (
     DOOR_TRIM,
     Door,
     contact_positions,
+    door_contact_scale,
     hybrid_iii_door_contacts,
 )
 from .model.occupant_sled import INTERIORS, OccupantSled
@@ -270,7 +271,7 @@ def door_from_run(result: Result, *, side: str, vehicle: str | None = None,
     elif not (isinstance(station, (int, float)) and math.isfinite(station)):
         raise ValueError(f"station = {station!r}: must be a finite length (m)")
     occ = occupant if occupant is not None else hybrid_iii_50th()
-    contacts = hybrid_iii_door_contacts(side, head=head)
+    contacts = hybrid_iii_door_contacts(side, head=head, scale=door_contact_scale(occ))
     probe = Door(side=side, time=(0.0, 1.0, 2.0), intrusion=(0.0, 0.0, 0.0),
                  clearance=clearance, law=law, contacts=contacts)
     h_x = float(occ.posture.h_point[0])

@@ -100,9 +100,10 @@ class Result:
         meta = {
             "format": FORMAT,
             "scene": json.dumps(to_dict(self.scenario)),
-            "timestep": repr(self.timestep),
-            "energy_error": repr(self.energy_error),
-            "omega_max": repr(self.omega_max),
+            # float(): a numpy scalar's repr is "np.float64(...)", which does not read back
+            "timestep": repr(float(self.timestep)),
+            "energy_error": repr(float(self.energy_error)),
+            "omega_max": repr(float(self.omega_max)),
             "versions": json.dumps(self.meta),
         }
         t = pa.table({k: pa.array(np.asarray(v, dtype=np.float64)) for k, v in cols.items()})

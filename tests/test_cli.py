@@ -244,3 +244,33 @@ def test_side_impact_driver_meets_the_door(tmp_path, capsys) -> None:
         assert cli.main(["run", "fmvss214_side_54kph", "--out", str(tmp_path / "x"),
                          *args]) == 2
         assert msg in capsys.readouterr().err
+
+
+def test_occupant_model_picks_the_dummy(tmp_path, capsys) -> None:
+    """--occupant-model hybrid_iii_5th seats the 5th female (her 49 kg in the occupant
+    run's scenario); its choices are the scene files' occupant models; it needs
+    --occupant. In a side impact her door contacts scale with her torso."""
+    from mjcrash.cli.run import add_parsers
+    from mjcrash.model.occupant_door import door_contact_scale
+    from mjcrash.model.occupant_sled import OCCUPANT_MODELS
+
+    out = tmp_path / "run"
+    assert cli.main(["run", "fmvss214_side_54kph", "--out", str(out), "--occupant", "driver",
+                     "--occupant-vehicle", "car", "--occupant-lateral",
+                     "--occupant-model", "hybrid_iii_5th"]) == 0
+    capsys.readouterr()
+    occ = Result.load(out / "occupant" / "channels.parquet").scenario
+    assert occ.occupant.name == "hybrid3_05f"
+    assert occ.occupant.mass == pytest.approx(108.03 * 0.45359237, rel=1e-12)
+    scale = door_contact_scale(occ.occupant)
+    assert scale == pytest.approx(31.0 / 34.8) and occ.door is not None
+    assert occ.door.contacts[0].radius == pytest.approx(0.065 * scale), "scaled contacts"
+    import argparse
+    parser = argparse.ArgumentParser()
+    add_parsers(parser.add_subparsers())
+    action = next(a for a in parser._subparsers._group_actions[0].choices["run"]._actions
+                  if a.dest == "occupant_model")
+    assert tuple(action.choices) == tuple(OCCUPANT_MODELS), "choices = the occupant models"
+    assert cli.main(["run", "frontal_56kph", "--out", str(tmp_path / "x"),
+                     "--occupant-model", "hybrid_iii_5th"]) == 2
+    assert "--occupant-model: needs --occupant" in capsys.readouterr().err

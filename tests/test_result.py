@@ -33,6 +33,17 @@ def test_parquet_round_trip_is_exact(result: Result, tmp_path) -> None:
     assert json.loads(meta[b"scene"])["scenario"]["type"] == "rigid_barrier"
 
 
+def test_numpy_scalars_in_the_header_read_back(result: Result, tmp_path) -> None:
+    """A Result whose timestep, energy error or omega_max is a numpy scalar (an engine's
+    max() of numpy rates) saves and loads: its header holds plain numbers."""
+    from dataclasses import replace
+
+    r = replace(result, omega_max=np.float64(1041.9178417875464),
+                energy_error=np.float64(result.energy_error))
+    back = Result.load(r.save(tmp_path / "np.parquet"))
+    assert back.omega_max == 1041.9178417875464 and back.energy_error == result.energy_error
+
+
 def test_missing_and_corrupt_files(tmp_path, result: Result) -> None:
     with pytest.raises(FileNotFoundError, match="no such result file"):
         Result.load(tmp_path / "nope.parquet")

@@ -96,7 +96,8 @@ def write_run(scenario, out: Path, *, memory_budget: float | None = None,
               engine: str = "cpu", replay: bool = False, isomme: Path | None = None,
               replace_isomme: bool = False, occupant: str | None = None,
               occupant_lateral: bool = False, occupant_vehicle: str | None = None,
-              door: bool = True, door_clearance: float | None = None):
+              door: bool = True, door_clearance: float | None = None,
+              occupant_model: str = "hybrid_iii_50th"):
     """Simulate and write summary.json, channels.parquet, model.xml and model.mjb (and with
     ``replay`` the replay.rrd) into the folder ``out``; with ``isomme`` also an ISO-MME
     test folder there. With ``occupant`` ("driver" or "passenger") the occupant then
@@ -104,7 +105,8 @@ def write_run(scenario, out: Path, *, memory_budget: float | None = None,
     into ``out/occupant/`` (``occupant_lateral``: also on a sideways-loaded cabin, which
     is refused otherwise; ``occupant_vehicle``: whose cabin, default the first vehicle;
     ``door``, ``door_clearance`` (m, None: the default): the near side's door, see
-    :func:`mjcrash.occupant_ride.occupant_in_vehicle`). Returns (Result, Metrics,
+    :func:`mjcrash.occupant_ride.occupant_in_vehicle`; ``occupant_model``: a key of
+    :data:`mjcrash.model.occupant_sled.OCCUPANT_MODELS`). Returns (Result, Metrics,
     OccupantRun or None).
 
     Every output is composed in a temporary folder beside its target and renamed into
@@ -137,11 +139,13 @@ def write_run(scenario, out: Path, *, memory_budget: float | None = None,
 
         from ..metrics.occupant_door import door_loads
         from ..model.occupant_door import DOOR_CLEARANCE
+        from ..model.occupant_sled import OCCUPANT_MODELS
         from ..occupant_ride import cabin_pulse, occupant_in_vehicle
 
         try:
             sled = occupant_in_vehicle(
-                result, interior=occupant, allow_lateral=occupant_lateral,
+                result, interior=occupant, occupant=OCCUPANT_MODELS[occupant_model](),
+                allow_lateral=occupant_lateral,
                 vehicle=occupant_vehicle, door=door,
                 door_clearance=DOOR_CLEARANCE if door_clearance is None else door_clearance)
         except ValueError as exc:
@@ -188,9 +192,11 @@ def run_command(args: argparse.Namespace) -> int:
     if lateral and occupant is None:
         raise UsageError("--occupant-lateral: needs --occupant driver|passenger")
     vehicle = getattr(args, "occupant_vehicle", None)
+    model = getattr(args, "occupant_model", None)
     no_door = getattr(args, "no_door", False)
     clearance = getattr(args, "door_clearance", None)
-    for flag, given in (("--occupant-vehicle", vehicle is not None), ("--no-door", no_door),
+    for flag, given in (("--occupant-vehicle", vehicle is not None),
+                        ("--occupant-model", model is not None), ("--no-door", no_door),
                         ("--door-clearance", clearance is not None)):
         if given and occupant is None:
             raise UsageError(f"{flag}: needs --occupant driver|passenger")
@@ -215,7 +221,8 @@ def run_command(args: argparse.Namespace) -> int:
                                 replace_isomme=getattr(args, "replace_isomme", False),
                                 occupant=occupant, occupant_lateral=lateral,
                                 occupant_vehicle=vehicle, door=not no_door,
-                                door_clearance=clearance)
+                                door_clearance=clearance,
+                                occupant_model=model or "hybrid_iii_50th")
     print(summary_text(result, m))
     print(f"  wrote {args.out}/summary.json, channels.parquet, model.xml, model.mjb")
     if ride is not None:
@@ -255,6 +262,9 @@ def add_parsers(sub) -> None:
     r.add_argument("--occupant", choices=OCCUPANT_SEATS,
                    help="then run the multibody occupant (Hybrid III 50th) in this seat on "
                         "the first vehicle's cabin (one-way coupling) into OUT/occupant/")
+    r.add_argument("--occupant-model", choices=("hybrid_iii_50th", "hybrid_iii_5th"),
+                   help="with --occupant: the dummy (default hybrid_iii_50th; "
+                        "hybrid_iii_5th: the 5th female, the NCAP front passenger)")
     r.add_argument("--occupant-lateral", action="store_true",
                    help="with --occupant: run it on a sideways-loaded cabin too (refused "
                         "otherwise: no side airbag, a frontal dummy)")

@@ -492,7 +492,7 @@ def build_occupant_sled(scenario: OccupantSled) -> BuiltOccupant:
 
     omega_k = math.sqrt(max(scipy.linalg.eigh(kmat, mass_matrix, eigvals_only=True).max(), 0.0))
     rate_c = max(scipy.linalg.eigh(cmat, mass_matrix, eigvals_only=True).max(), 0.0)
-    omega_max = max(omega_k, rate_c)
+    omega_max = float(max(omega_k, rate_c))
     h = choose_timestep(sc, omega_max, where=" (occupant joints, contacts, belts)")
     spec.option.timestep = h
     if sc.door is not None:  # the door's drive at the engine's steps

@@ -36,6 +36,7 @@ Defaults and their sources (stated values, not one car's measurements):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -46,7 +47,8 @@ from .occupant_checks import Vec3, fail, name, number, vec
 from .restraint import ForceDeflection
 
 __all__ = ["DOOR_CLEARANCE", "DOOR_MASS", "DOOR_SIDES", "DOOR_TRIM", "Door", "DoorContact",
-           "contact_positions", "door_plane", "hybrid_iii_door_contacts"]
+           "contact_positions", "door_contact_scale", "door_plane",
+           "hybrid_iii_door_contacts"]
 
 #: m, default gap from the nearest door contact sphere to the door's inner face
 DOOR_CLEARANCE = 0.10
@@ -161,7 +163,8 @@ class Door:
         return max(self.intrusion)
 
 
-def hybrid_iii_door_contacts(side: str, *, head: bool = False) -> tuple[DoorContact, ...]:
+def hybrid_iii_door_contacts(side: str, *, head: bool = False,
+                             scale: float = 1.0) -> tuple[DoorContact, ...]:
     """The door contacts of the Hybrid III 50th (:func:`mjcrash.model.occupant
     .hybrid_iii_50th`) on ``side``: pelvis (hip breadth 373 mm: its outer face 0.1865
     m from the midline, at the hip joints' height), thorax (the ribcage at the chest
@@ -169,19 +172,43 @@ def hybrid_iii_door_contacts(side: str, *, head: bool = False) -> tuple[DoorCont
     shoulder joint) and with ``head`` the head (breadth 155 mm; off by default: above
     the belt line the head meets the window, pillar or a curtain airbag, not the door
     trim). The upper arm, which a real door meets first at the shoulder, is not a
-    contact: the arm is posed forward toward the wheel."""
+    contact: the arm is posed forward toward the wheel. ``scale``: every position and
+    radius times it, for a Hybrid III of another size (:func:`door_contact_scale`)."""
     if side not in DOOR_SIDES:
         raise ValueError(f"side = {side!r}: must be one of {DOOR_SIDES}")
+    if not (isinstance(scale, (int, float)) and math.isfinite(scale) and scale > 0):
+        raise ValueError(f"scale = {scale!r}: must be a finite number > 0")
     s = 1.0 if side == "left" else -1.0
-    out = [DoorContact(name="pelvis", segment="pelvis", pos=(-0.02, s * 0.1215, 0.02),
-                       radius=0.065),
-           DoorContact(name="thorax", segment="torso", pos=(0.0, s * 0.10, 0.12), radius=0.07),
-           DoorContact(name="shoulder", segment="torso", pos=(0.0, s * 0.165, 0.24),
-                       radius=0.05)]
+    k = float(scale)
+
+    def at(x: float, y: float, z: float) -> tuple[float, float, float]:
+        return (k * x, k * s * y, k * z)
+
+    out = [DoorContact(name="pelvis", segment="pelvis", pos=at(-0.02, 0.1215, 0.02),
+                       radius=0.065 * k),
+           DoorContact(name="thorax", segment="torso", pos=at(0.0, 0.10, 0.12),
+                       radius=0.07 * k),
+           DoorContact(name="shoulder", segment="torso", pos=at(0.0, 0.165, 0.24),
+                       radius=0.05 * k)]
     if head:
-        out.append(DoorContact(name="head", segment="head", pos=(0.02, s * 0.0275, 0.05),
-                               radius=0.05))
+        out.append(DoorContact(name="head", segment="head", pos=at(0.02, 0.0275, 0.05),
+                               radius=0.05 * k))
     return tuple(out)
+
+
+#: m, the 50th male's clavicle site above the top of its lumbar spine (torso frame)
+_CLAVICLE_Z_50TH = 0.27
+
+
+def door_contact_scale(occupant: Occupant) -> float:
+    """The length scale of a Hybrid III ``occupant`` against the 50th male: its
+    clavicle's height on the torso over the 50th's (1 for the 50th, the sitting-height
+    ratio for the 5th female, :func:`mjcrash.model.occupant.hybrid_iii_5th`)."""
+    sites = {s.name: s.pos for s in occupant.segment("torso").sites}
+    if "clavicle_l" not in sites:
+        raise ValueError(f"occupant {occupant.name!r}: no torso site 'clavicle_l' to scale "
+                         "the Hybrid III door contacts by; give the contacts")
+    return float(sites["clavicle_l"][2]) / _CLAVICLE_Z_50TH
 
 
 def contact_positions(occupant: Occupant, door: Door) -> dict[str, np.ndarray]:
