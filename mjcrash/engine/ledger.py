@@ -20,7 +20,7 @@ change.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,10 +38,56 @@ LOADING_DAMPED = (laws.CRUSH, laws.CONTACT, laws.HELD_CRUSH)
 
 
 def trapezoid_cumulative(power: np.ndarray, h: float) -> np.ndarray:
-    """[n] integral of power sampled every h, from 0 (trapezoid rule)."""
-    out = np.zeros(len(power))
-    out[1:] = np.cumsum(0.5 * h * (power[1:] + power[:-1]))
+    """[..., n] integral of power [..., n] sampled every h along its last axis, from 0
+    (trapezoid rule)."""
+    out = np.zeros(np.shape(power))
+    out[..., 1:] = np.cumsum(0.5 * h * (power[..., 1:] + power[..., :-1]), axis=-1)
     return out
+
+
+def columns_as_rows(a: np.ndarray, columns: Sequence[int], *, chunk: int = 128
+                    ) -> np.ndarray:
+    """[L, n] the given columns of a [n, m] record, each as a contiguous row (copied
+    ``chunk`` records at a time, so that each chunk is read from cache)."""
+    columns = np.asarray(columns, dtype=np.intp)
+    out = np.empty((len(columns), len(a)))
+    for k in range(0, len(a), chunk):
+        out[:, k:k + chunk] = np.take(a[k:k + chunk], columns, axis=1).T
+    return out
+
+
+class TendonRates:
+    """The sparse terms of L tendons' rates coef_j @ v (a tendon spans a dof or two).
+
+    dofs: [k] the dofs they span; at, cf: [K, L] the row of ``dofs`` and the coefficient
+    of each row's K terms, in the order of its dofs (a row with fewer terms adds
+    0 * v[:, dofs[0]], which changes nothing)."""
+
+    def __init__(self, coefs: Sequence[np.ndarray]) -> None:
+        nonzero = [np.flatnonzero(c) for c in coefs]
+        width = max((len(i) for i in nonzero), default=0)
+        self.dofs = np.unique(np.concatenate([np.zeros(1, np.intp), *nonzero]))
+        self.at = np.zeros((width, len(coefs)), dtype=np.intp)
+        self.cf = np.zeros((width, len(coefs)))
+        for j, (c, i) in enumerate(zip(coefs, nonzero, strict=True)):
+            self.at[:len(i), j] = np.searchsorted(self.dofs, i)
+            self.cf[:len(i), j] = c[i]
+
+    def of(self, vt: np.ndarray, rows: slice | np.ndarray = slice(None)) -> np.ndarray:
+        """[L', n] the rates of the tendons ``rows`` from vt [k, n], the velocities of
+        ``dofs`` as rows: each the sum, from zero, of its terms coef[d] * v[d]."""
+        at, cf = self.at[:, rows], self.cf[:, rows]
+        out = np.zeros((at.shape[1], vt.shape[1]))
+        for k in range(len(at)):
+            out += vt[at[k]] * cf[k][:, None]
+        return out
+
+
+def tendon_rates(coefs: Sequence[np.ndarray], v: np.ndarray) -> np.ndarray:
+    """[L, n] the rates coef_j @ v[k] (m/s) of L tendons (coefficients [nv] each) at the
+    velocities v [n, nv], summed term by term (:class:`TendonRates`)."""
+    terms = TendonRates(coefs)
+    return terms.of(columns_as_rows(v, terms.dofs))
 
 
 def element_force(slot: ElementSlot, steps: Steps, vbar: np.ndarray | None = None
@@ -142,14 +188,23 @@ def damper_lag(slot: ElementSlot, steps: Steps, vbar: np.ndarray, h: float, *,
         return np.zeros(len(x))
     v_start = steps.qvel[: len(x)] @ slot.coef
     v_mid = vbar @ slot.coef
+    if kind in LOADING_DAMPED:
+        return loading_lag(c, x - slot.params[3], law_state(slot, steps)[:, 0], v_start,
+                           v_mid, h)
     power = c * (v_start - v_mid) * v_mid
     if kind == laws.KELVIN_CONTACT:
         power = np.where(element_force(slot, steps) > 0.0, power, 0.0)
-    elif kind in LOADING_DAMPED:
-        dm = law_state(slot, steps)[:, 0]
-        power = np.where((x - slot.params[3] >= np.maximum(dm, 0.0)) & (v_start > 0.0),
-                         power, 0.0)
     return trapezoid_cumulative(power, h)
+
+
+def loading_lag(c: float | np.ndarray, beyond: np.ndarray, dm: np.ndarray,
+                v_start: np.ndarray, v_mid: np.ndarray, h: float) -> np.ndarray:
+    """[..., N+1] :func:`damper_lag` (J) of loading-damped laws (``LOADING_DAMPED``)
+    from their rows [..., N+1]: deflection beyond the gap ``beyond`` (m), largest crush
+    dm (m), start-of-step and centred rates (m/s); c (N s/m): scalar or [..., 1]."""
+    power = c * (v_start - v_mid) * v_mid
+    acts = (beyond >= np.maximum(dm, 0.0)) & (v_start > 0.0)
+    return trapezoid_cumulative(np.where(acts, power, 0.0), h)
 
 
 def check_stable(built: Built, steps: Steps) -> None:

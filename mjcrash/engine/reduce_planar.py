@@ -64,19 +64,21 @@ from .. import laws
 from ..model.outline import ROWS
 from ..result import Result
 from .build_planar import BuiltModel3D, VehicleSlot
-from .crush_ledger import crush_terms, is_crush
+from .crush_ledger import crush_ledger, crush_set_rows, is_crush
 from .ledger import (
     ENERGY_TOLERANCE,
     check_energy,
     check_stable,
     damper_lag,
     element_terms,
-    law_state,
     trapezoid_cumulative,
 )
 from .record import Steps
 
 __all__ = ["reduce3d", "vehicle_kinematics", "vehicle_totals", "Kinematics"]
+
+#: an element's ledger channels, in the order they are kept
+TERMS = ("deflection", "force", "absorbed", "elastic")
 
 
 @dataclass(frozen=True)
@@ -240,41 +242,51 @@ def reduce3d(built: BuiltModel3D, steps: Steps, *,
         momentum[:, 0] += m * v
         angular += -m * f.y * v
 
-    # elements
+    # elements: the crush laws together (rows), the others one by one
     elastic_total = np.zeros(nstep + 1)
     absorbed_total = np.zeros(nstep + 1)
-    sums: dict[str, dict[str, np.ndarray]] = {}
     crush = [s for s in built.elements if is_crush(s)]
-    ledger = dict(zip((id(s) for s in crush), crush_terms(crush, steps, vbar, h), strict=False))
-    lag_total = np.zeros(nstep + 1)
+    ledger = crush_ledger(crush, steps, vbar, h)
+    row = {id(s): int(i) for s, i in zip(crush, ledger.index, strict=True)}
+    every = len(sample) == nstep + 1  # every step is a sample: no copies needed
+    at = (lambda a: a) if every else (lambda a: a[..., sample])  # noqa: E731
+    sampled = [at(a) for a in (ledger.deflection, ledger.force, ledger.absorbed,
+                               ledger.elastic)]
+    held = [(row[id(s)], s.params) for s in crush if int(s.params[0]) == laws.HELD_CRUSH]
+    rows = [i for i, _ in held]
+    held_set = dict(zip(rows, crush_set_rows([p for _, p in held], at(ledger.state[rows])),
+                        strict=True))
+    lag_total = ledger.lag.sum(axis=0)  # every 3D damper is explicit
+    sums: dict[str, list[np.ndarray]] = {}
     for slot in built.elements:
-        terms = ledger[id(slot)] if id(slot) in ledger else element_terms(slot, steps, vbar, h)
-        lag_total += damper_lag(slot, steps, vbar, h)  # every 3D damper is explicit
-        x, f, elastic, absorbed = terms.deflection, terms.force, terms.elastic, terms.absorbed
+        j = row.get(id(slot))
+        if j is None:
+            terms = element_terms(slot, steps, vbar, h)
+            lag_total += damper_lag(slot, steps, vbar, h)
+            elastic, absorbed = terms.elastic, terms.absorbed
+            out = [terms.deflection[sample], terms.force[sample], absorbed[sample],
+                   elastic[sample]]
+        else:
+            elastic, absorbed = ledger.elastic[j], ledger.absorbed[j]
+            out = [a[j] for a in sampled]
         elastic_total += elastic
         absorbed_total += absorbed
         base = slot.channel
-        ch[f"{base}/deflection"] = x[sample]
-        ch[f"{base}/force"] = f[sample]
-        ch[f"{base}/absorbed"] = absorbed[sample]
-        ch[f"{base}/elastic"] = elastic[sample]
-        if slot.params is not None and int(slot.params[0]) == laws.HELD_CRUSH:
-            # the cell's permanent set (its law's), the dent it holds after unloading
-            dm = law_state(slot, steps)[sample, 0]
-            fm = laws.crush_loading(slot.params, dm)
-            held = np.where(fm > 0.0, dm - fm / slot.params[1], dm)
+        for k, values in zip(TERMS, out, strict=True):
+            ch[f"{base}/{k}"] = values
+        if j in held_set:  # the cell's permanent set (its law's), the dent it holds
             cell = base.rsplit("/", 1)[0]
-            ch[f"{cell}/set"] = np.maximum(ch.get(f"{cell}/set", held), held)
+            ch[f"{cell}/set"] = np.maximum(ch.get(f"{cell}/set", held_set[j]), held_set[j])
         if slot.source:
             key = f"{slot.vehicle}/{slot.source}"
-            agg = sums.setdefault(key, {k: np.zeros(len(sample)) for k in
-                                        ("deflection", "force", "absorbed", "elastic")})
-            agg["deflection"] += slot.share * x[sample]
-            agg["force"] += f[sample]
-            agg["absorbed"] += absorbed[sample]
-            agg["elastic"] += elastic[sample]
+            agg = sums.get(key)
+            if agg is None:
+                agg = sums[key] = [np.zeros(len(sample)) for _ in TERMS]
+            agg[0] += slot.share * out[0]
+            for a, values in zip(agg[1:], out[1:], strict=True):
+                a += values
     for key, agg in sums.items():
-        for k, values in agg.items():
+        for k, values in zip(TERMS, agg, strict=True):
             if k == "deflection" and key.endswith("/structure"):
                 continue  # a sum of CRASH3 cells' deflections means nothing
             ch[f"{key}/{k}"] = values
