@@ -43,8 +43,9 @@ def is_crush(slot: ElementSlot) -> bool:
 @dataclass(frozen=True)
 class CrushLedger:
     """The ledger of L crush laws over the steps, a row each, all [L, N+1]: deflection
-    (m, tendon length), force (N), elastic and absorbed energy (J), and state (m beyond
-    the gap: the law's largest crush d_m each step starts with). Law j is row
+    (m, tendon length), force (N), elastic and absorbed energy (J), state (m beyond
+    the gap: the law's largest crush d_m each step starts with) and permanent_set (m
+    beyond the gap: the set d_p that state leaves, :func:`crush_set_rows`). Law j is row
     ``index[j]`` (rows are kept in blocks of laws that share a table). lag: [D, N+1]
     the damper lag (J, :func:`mjcrash.engine.ledger.damper_lag`) of the D laws
     ``damped`` (indices of laws with a loading damper; the others' lag is zero)."""
@@ -54,6 +55,7 @@ class CrushLedger:
     elastic: np.ndarray
     absorbed: np.ndarray
     state: np.ndarray
+    permanent_set: np.ndarray
     index: np.ndarray
     damped: np.ndarray
     lag: np.ndarray
@@ -151,6 +153,7 @@ def crush_ledger(slots: Sequence[ElementSlot], steps: Steps, vbar: np.ndarray,
     state = columns_as_rows(steps.plugin_state, [s.state_adr for s in slots])
     elastic = np.empty((len(slots), n))
     absorbed = np.empty((len(slots), n))
+    permanent_set = np.empty((len(slots), n))
     params = [s.params for s in slots]
     col = lambda values: np.array(values)[:, None]  # noqa: E731
     ku = col([p[1] for p in params])
@@ -165,6 +168,7 @@ def crush_ledger(slots: Sequence[ElementSlot], steps: Steps, vbar: np.ndarray,
         work = trapezoid_cumulative(f[b] * rates.of(vt, b), h)
         elastic[b], absorbed[b] = _crush_elastic(
             x[b], state[b], work, params[b], ku[b], expo[b], gap[b], held[b], hold[b])
+        permanent_set[b] = crush_set_rows(params[b], state[b])
     # the loading dampers' lag (crush laws are LOADING_DAMPED: c = params[4])
     rows = np.array([i for i, p in enumerate(params) if p[4] != 0.0], dtype=np.intp)
     lag = np.zeros((0, n))
@@ -174,7 +178,8 @@ def crush_ledger(slots: Sequence[ElementSlot], steps: Steps, vbar: np.ndarray,
         lag = loading_lag(c, x[rows] - gap[rows], state[rows], v_start,
                           rates.of(vt, rows), h)
     return CrushLedger(deflection=x, force=f, elastic=elastic, absorbed=absorbed,
-                       state=state, index=index, damped=order[rows], lag=lag)
+                       state=state, permanent_set=permanent_set, index=index,
+                       damped=order[rows], lag=lag)
 
 
 def crush_terms(slots: Sequence[ElementSlot], steps: Steps, vbar: np.ndarray,

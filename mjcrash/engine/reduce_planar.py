@@ -64,11 +64,12 @@ from .. import laws
 from ..model.outline import ROWS
 from ..result import Result
 from .build_planar import BuiltModel3D, VehicleSlot
-from .crush_ledger import crush_ledger, crush_set_rows, is_crush
+from .crush_ledger import crush_ledger, is_crush
 from .ledger import (
     ENERGY_TOLERANCE,
     check_energy,
     check_stable,
+    columns_as_rows,
     damper_lag,
     element_terms,
     trapezoid_cumulative,
@@ -252,10 +253,8 @@ def reduce3d(built: BuiltModel3D, steps: Steps, *,
     at = (lambda a: a) if every else (lambda a: a[..., sample])  # noqa: E731
     sampled = [at(a) for a in (ledger.deflection, ledger.force, ledger.absorbed,
                                ledger.elastic)]
-    held = [(row[id(s)], s.params) for s in crush if int(s.params[0]) == laws.HELD_CRUSH]
-    rows = [i for i, _ in held]
-    held_set = dict(zip(rows, crush_set_rows([p for _, p in held], at(ledger.state[rows])),
-                        strict=True))
+    held_set = {row[id(s)]: at(ledger.permanent_set[row[id(s)]]) for s in crush
+                if int(s.params[0]) == laws.HELD_CRUSH}
     lag_total = ledger.lag.sum(axis=0)  # every 3D damper is explicit
     sums: dict[str, list[np.ndarray]] = {}
     for slot in built.elements:
@@ -349,19 +348,23 @@ def _vehicle_channels(ch: dict[str, np.ndarray], vs: VehicleSlot, steps: Steps,
         ch[f"{n}/{r.name}/x"] = (x_init + s)[sample]
         ch[f"{n}/{r.name}/v"] = (v_x + sd)[sample]
         ch[f"{n}/{r.name}/a"] = (a_x - omega ** 2 * (r.station + s) + sdd)[sample]
-    # outline cells
+    # outline cells: the crush and rate of every cell as rows [cells, samples]
+    crush_all = columns_as_rows(qpos, [c.dof for c in vs.cells])
+    rate_all = columns_as_rows(vbar, [c.dof for c in vs.cells])
+    if len(sample) != len(qpos):
+        crush_all, rate_all = crush_all[:, sample], rate_all[:, sample]
+    every = np.arange(len(sample))
     for row in ROWS:
-        cells = [c for c in vs.cells if c.cell.row == row]
+        cells = [j for j, c in enumerate(vs.cells) if c.cell.row == row]
         if not cells:
             continue
-        crush = np.stack([qpos[sample, c.dof] for c in cells], axis=1)
-        rate = np.stack([vbar[sample, c.dof] for c in cells], axis=1)
-        for j, c in enumerate(cells):
-            ch[f"{n}/{c.cell.name}/crush"] = crush[:, j]
-            ch[f"{n}/{c.cell.name}/crush_rate"] = rate[:, j]
-        deepest = np.argmax(crush, axis=1)
-        ch[f"{n}/{row}/intrusion"] = crush[np.arange(len(sample)), deepest]
-        ch[f"{n}/{row}/intrusion_velocity"] = rate[np.arange(len(sample)), deepest]
+        for j in cells:
+            ch[f"{n}/{vs.cells[j].cell.name}/crush"] = crush_all[j]
+            ch[f"{n}/{vs.cells[j].cell.name}/crush_rate"] = rate_all[j]
+        crush, rate = crush_all[cells], rate_all[cells]
+        deepest = np.argmax(crush, axis=0)
+        ch[f"{n}/{row}/intrusion"] = crush[deepest, every]
+        ch[f"{n}/{row}/intrusion_velocity"] = rate[deepest, every]
     # contact on the vehicle: the constraint forces on its planar dofs
     fc = steps.qfrc_constraint
     cfx, cfy = _to_vehicle(psi, fc[:, vs.dof_x], fc[:, vs.dof_y])
