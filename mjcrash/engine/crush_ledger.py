@@ -88,10 +88,13 @@ def crush_loading_rows(params: Sequence[np.ndarray], x: np.ndarray) -> np.ndarra
     return out
 
 
-def crush_set_rows(params: Sequence[np.ndarray], dm: np.ndarray) -> np.ndarray:
+def crush_set_rows(params: Sequence[np.ndarray], dm: np.ndarray,
+                   fm: np.ndarray | None = None) -> np.ndarray:
     """[L, m] the permanent set d_p (m beyond the gap) of L crush laws after the largest
-    crushes dm [L, m]: dm - F(dm) / k_u where the law carries load there, else dm."""
-    fm = crush_loading_rows(params, dm)
+    crushes dm [L, m]: dm - F(dm) / k_u where the law carries load there, else dm
+    (fm: F(dm) [L, m] where known)."""
+    if fm is None:
+        fm = crush_loading_rows(params, dm)
     ku = np.array([p[1] for p in params])[:, None]
     return np.where(fm > 0.0, dm - fm / ku, dm)
 
@@ -99,9 +102,10 @@ def crush_set_rows(params: Sequence[np.ndarray], dm: np.ndarray) -> np.ndarray:
 def _crush_elastic(x: np.ndarray, state: np.ndarray, work: np.ndarray,
                    params: Sequence[np.ndarray], ku: np.ndarray, expo: np.ndarray,
                    gap: np.ndarray, held: np.ndarray, hold: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray]:
-    """(elastic, absorbed) [L, n] (J) of L crush laws at tendon lengths x, states
-    state and work work [L, n]; the law columns ku, expo, gap, held, hold are [L, 1]."""
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(elastic, absorbed, dm, fm) [L, n] of L crush laws at tendon lengths x, states
+    state and work work [L, n]: energies (J), largest crush (m) and its load F(dm) (N);
+    the law columns ku, expo, gap, held, hold are [L, 1]."""
     xe = x - gap
     dm = np.maximum(state, xe)
     fm = crush_loading_rows(params, dm)
@@ -118,7 +122,7 @@ def _crush_elastic(x: np.ndarray, state: np.ndarray, work: np.ndarray,
         ue = np.minimum(u, pull / ku)
         elastic = elastic + np.where(held, 0.5 * ku * ue ** 2 + pull * (u - ue), 0.0)
     absorbed = work - elastic
-    return elastic, absorbed
+    return elastic, absorbed, dm, fm
 
 
 def _blocks(params: Sequence[np.ndarray], size: int) -> tuple[np.ndarray, list[slice]]:
@@ -166,9 +170,14 @@ def crush_ledger(slots: Sequence[ElementSlot], steps: Steps, vbar: np.ndarray,
     vt = columns_as_rows(vbar, rates.dofs)
     for b in blocks:
         work = trapezoid_cumulative(f[b] * rates.of(vt, b), h)
-        elastic[b], absorbed[b] = _crush_elastic(
+        elastic[b], absorbed[b], dm, fm = _crush_elastic(
             x[b], state[b], work, params[b], ku[b], expo[b], gap[b], held[b], hold[b])
-        permanent_set[b] = crush_set_rows(params[b], state[b])
+        # F(state) for the set: F(dm) but where the law loads beyond its state (a
+        # block's laws share one table)
+        loading = dm > state[b]
+        if loading.any():
+            fm[loading] = laws.crush_loading(params[b.start], state[b][loading])
+        permanent_set[b] = crush_set_rows(params[b], state[b], fm)
     # the loading dampers' lag (crush laws are LOADING_DAMPED: c = params[4])
     rows = np.array([i for i, p in enumerate(params) if p[4] != 0.0], dtype=np.intp)
     lag = np.zeros((0, n))

@@ -64,14 +64,16 @@ class TendonRates:
     0 * v[:, dofs[0]], which changes nothing)."""
 
     def __init__(self, coefs: Sequence[np.ndarray]) -> None:
-        nonzero = [np.flatnonzero(c) for c in coefs]
-        width = max((len(i) for i in nonzero), default=0)
-        self.dofs = np.unique(np.concatenate([np.zeros(1, np.intp), *nonzero]))
+        c = np.array(coefs, dtype=float).reshape(len(coefs), -1) if len(coefs) else \
+            np.zeros((0, 0))
+        row, dof = np.nonzero(c)  # by row, then by dof
+        term = np.arange(len(row)) - np.searchsorted(row, row)  # k-th term of its row
+        width = int(term.max()) + 1 if len(term) else 0
+        self.dofs = np.unique(np.concatenate([np.zeros(1, np.intp), dof]))
         self.at = np.zeros((width, len(coefs)), dtype=np.intp)
         self.cf = np.zeros((width, len(coefs)))
-        for j, (c, i) in enumerate(zip(coefs, nonzero, strict=True)):
-            self.at[:len(i), j] = np.searchsorted(self.dofs, i)
-            self.cf[:len(i), j] = c[i]
+        self.at[term, row] = np.searchsorted(self.dofs, dof)
+        self.cf[term, row] = c[row, dof]
 
     def of(self, vt: np.ndarray, rows: slice | np.ndarray = slice(None)) -> np.ndarray:
         """[L', n] the rates of the tendons ``rows`` from vt [k, n], the velocities of
