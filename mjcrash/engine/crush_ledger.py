@@ -5,8 +5,13 @@ The same terms as :func:`mjcrash.engine.ledger.element_terms` for plugin crush l
 the steps along the row): force as the plugin wrote it at the start of each step, work
 by the trapezoid rule on F * v with v the centred rate of the law's tendon, elastic
 energy from the law's state as :func:`mjcrash.laws.elastic_energy` gives it,
-absorbed = work - elastic.
-"""
+absorbed = work - elastic; besides, each law's permanent set and its loading damper's
+lag (:func:`mjcrash.engine.ledger.damper_lag`).
+
+The laws are taken a block at a time, the laws of a block sharing one loading table,
+so that a block's arrays stay in cache and its table is evaluated once
+(:func:`mjcrash.laws.crush_loading` on the whole block, bit for bit the per-law
+values); a block's size changes nothing in the results."""
 
 from __future__ import annotations
 

@@ -353,7 +353,7 @@ def _vehicle_channels(ch: dict[str, np.ndarray], vs: VehicleSlot, steps: Steps,
     rate_all = columns_as_rows(vbar, [c.dof for c in vs.cells])
     if len(sample) != len(qpos):
         crush_all, rate_all = crush_all[:, sample], rate_all[:, sample]
-    every = np.arange(len(sample))
+    k = np.arange(len(sample))
     for row in ROWS:
         cells = [j for j, c in enumerate(vs.cells) if c.cell.row == row]
         if not cells:
@@ -363,8 +363,8 @@ def _vehicle_channels(ch: dict[str, np.ndarray], vs: VehicleSlot, steps: Steps,
             ch[f"{n}/{vs.cells[j].cell.name}/crush_rate"] = rate_all[j]
         crush, rate = crush_all[cells], rate_all[cells]
         deepest = np.argmax(crush, axis=0)
-        ch[f"{n}/{row}/intrusion"] = crush[deepest, every]
-        ch[f"{n}/{row}/intrusion_velocity"] = rate[deepest, every]
+        ch[f"{n}/{row}/intrusion"] = crush[deepest, k]
+        ch[f"{n}/{row}/intrusion_velocity"] = rate[deepest, k]
     # contact on the vehicle: the constraint forces on its planar dofs
     fc = steps.qfrc_constraint
     cfx, cfy = _to_vehicle(psi, fc[:, vs.dof_x], fc[:, vs.dof_y])
