@@ -69,7 +69,6 @@ from .ledger import (
     ENERGY_TOLERANCE,
     check_energy,
     check_stable,
-    columns_as_rows,
     damper_lag,
     element_terms,
     trapezoid_cumulative,
@@ -348,23 +347,23 @@ def _vehicle_channels(ch: dict[str, np.ndarray], vs: VehicleSlot, steps: Steps,
         ch[f"{n}/{r.name}/x"] = (x_init + s)[sample]
         ch[f"{n}/{r.name}/v"] = (v_x + sd)[sample]
         ch[f"{n}/{r.name}/a"] = (a_x - omega ** 2 * (r.station + s) + sdd)[sample]
-    # outline cells: the crush and rate of every cell as rows [cells, samples]
-    crush_all = columns_as_rows(qpos, [c.dof for c in vs.cells])
-    rate_all = columns_as_rows(vbar, [c.dof for c in vs.cells])
-    if len(sample) != len(qpos):
-        crush_all, rate_all = crush_all[:, sample], rate_all[:, sample]
+    # outline cells
+    every = len(sample) == len(qpos)
     k = np.arange(len(sample))
     for row in ROWS:
-        cells = [j for j, c in enumerate(vs.cells) if c.cell.row == row]
+        cells = [c for c in vs.cells if c.cell.row == row]
         if not cells:
             continue
-        for j in cells:
-            ch[f"{n}/{vs.cells[j].cell.name}/crush"] = crush_all[j]
-            ch[f"{n}/{vs.cells[j].cell.name}/crush_rate"] = rate_all[j]
-        crush, rate = crush_all[cells], rate_all[cells]
-        deepest = np.argmax(crush, axis=0)
-        ch[f"{n}/{row}/intrusion"] = crush[deepest, k]
-        ch[f"{n}/{row}/intrusion_velocity"] = rate[deepest, k]
+        dofs = [c.dof for c in cells]
+        crush, rate = np.take(qpos, dofs, axis=1), np.take(vbar, dofs, axis=1)
+        if not every:
+            crush, rate = crush[sample], rate[sample]
+        for j, c in enumerate(cells):
+            ch[f"{n}/{c.cell.name}/crush"] = crush[:, j]
+            ch[f"{n}/{c.cell.name}/crush_rate"] = rate[:, j]
+        deepest = np.argmax(crush, axis=1)
+        ch[f"{n}/{row}/intrusion"] = crush[k, deepest]
+        ch[f"{n}/{row}/intrusion_velocity"] = rate[k, deepest]
     # contact on the vehicle: the constraint forces on its planar dofs
     fc = steps.qfrc_constraint
     cfx, cfy = _to_vehicle(psi, fc[:, vs.dof_x], fc[:, vs.dof_y])
