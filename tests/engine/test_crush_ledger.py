@@ -84,14 +84,18 @@ def test_rows_are_element_terms(run) -> None:
         _close(got.absorbed, ref.absorbed, f"{slot.channel} absorbed")
 
 
-def test_state_and_lag_are_the_per_slot_ones(run) -> None:
+def test_state_set_and_lag_are_the_per_slot_ones(run) -> None:
     built, steps, vbar, slots = run
     h = built.timestep
     ledger = crush_ledger(slots, steps, vbar, h)
     damped = set(ledger.damped.tolist())
     assert damped == {j for j, s in enumerate(slots) if s.params[4] != 0.0}
     for j, slot in enumerate(slots):
-        assert np.array_equal(ledger.state[ledger.index[j]], law_state(slot, steps)[:, 0])
+        dm = law_state(slot, steps)[:, 0]
+        assert np.array_equal(ledger.state[ledger.index[j]], dm)
+        fm = laws.crush_loading(slot.params, dm)  # the set as reduce3d wrote it per cell
+        assert np.array_equal(ledger.permanent_set[ledger.index[j]],
+                              np.where(fm > 0.0, dm - fm / slot.params[1], dm)), j
         ref = damper_lag(slot, steps, vbar, h)
         if j in damped:
             got = ledger.lag[list(ledger.damped).index(j)]
