@@ -62,7 +62,7 @@ from .spec import (
     number_text,
     wire,
 )
-from .timestep import H_RATE_EXPLICIT_PLANAR, choose_timestep, highest_rates
+from .timestep import H_RATE_EXPLICIT_PLANAR, choose_timestep, largest_eigenvalues
 from .vehicle3d import TYRE_SLIP, CellSlot, VehicleParts, add_vehicle
 
 __all__ = ["BuiltModel3D", "CONTACT_IMPEDANCE", "CellSlot", "TYRE_SLIP", "UNLOADING_MARGIN",
@@ -263,22 +263,28 @@ class _Builder:
         mass = np.zeros((nv, nv))
         mujoco.mj_fullM(model, data, mass)
 
-        def dof_of(jname: str) -> int:
-            return int(model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT,
-                                                          jname)])
+        dof_of = {mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j):
+                  int(model.jnt_dofadr[j]) for j in range(model.njnt)}
 
         k_load = np.zeros((nv, nv))
         k_unload = np.zeros((nv, nv))
         cmat = np.zeros((nv, nv))
         for p in self.pending:
-            row = np.zeros(nv)
+            # a law's row has a few dofs: its outer product added on those entries only,
+            # the same products in the same order as the dense sum (the other entries
+            # would add exact zeros), so the matrices are those of the dense sum exactly
+            row: dict[int, float] = {}
             for jname, coef in p.coefs.items():
-                row[dof_of(jname)] += coef
-            outer = np.outer(row, row)
+                d = dof_of[jname]
+                row[d] = row.get(d, 0.0) + coef
+            idx = np.fromiter(row, dtype=int, count=len(row))
+            vals = np.fromiter(row.values(), dtype=float, count=len(row))
+            block = np.ix_(idx, idx)
+            outer = np.outer(vals, vals)
             kl, ku = _loading_stiffness(p)
-            k_load += kl * outer
-            k_unload += ku * outer
-            cmat += p.law_damping * outer
+            k_load[block] += kl * outer
+            k_unload[block] += ku * outer
+            cmat[block] += p.law_damping * outer
         for v in self.vehicles:
             for j, t in enumerate(v.tyres):
                 sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{v.name}/tyre{j}")
@@ -289,9 +295,8 @@ class _Builder:
                     if limit > 0.0:
                         row = frame[:, axis] @ jacp
                         cmat += limit / TYRE_SLIP * np.outer(row, row)
-        w_load, rate = highest_rates(k_load, cmat, mass)
-        w_unload, _ = highest_rates(k_unload, np.zeros((nv, nv)), mass)
-        return w_load, w_unload, rate
+        lk, lc, lu = largest_eigenvalues(mass, k_load, cmat, k_unload)
+        return math.sqrt(max(lk, 0.0)), math.sqrt(max(lu, 0.0)), max(lc, 0.0)
 
 
 def build3d(scenario: Scenario) -> BuiltModel3D:

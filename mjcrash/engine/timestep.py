@@ -150,14 +150,24 @@ def highest_rates(kmat: np.ndarray, cmat: np.ndarray, mmat: np.ndarray) -> tuple
     the ordinary symmetric ones L^-1 K L^-T (numpy only; M is a mass matrix, positive
     definite).
     """
+    lk, lc = largest_eigenvalues(mmat, kmat, cmat)
+    return math.sqrt(max(lk, 0.0)), max(lc, 0.0)
+
+
+def largest_eigenvalues(mmat: np.ndarray, *mats: np.ndarray) -> list[float]:
+    """The largest eigenvalue of A x = l M x for each A of ``mats`` (symmetric, [nv,
+    nv]), with one Cholesky factor M = L L^T for them all (:func:`highest_rates`); an
+    all-zero A gives 0 without an eigenproblem."""
     lower = np.linalg.cholesky(mmat)
     inv = np.linalg.inv(lower)
-
-    def largest(a: np.ndarray) -> float:
+    out = []
+    for a in mats:
+        if not a.any():
+            out.append(0.0)
+            continue
         reduced = inv @ a @ inv.T
-        return float(np.linalg.eigvalsh(0.5 * (reduced + reduced.T)).max())
-
-    return math.sqrt(max(largest(kmat), 0.0)), max(largest(cmat), 0.0)
+        out.append(float(np.linalg.eigvalsh(0.5 * (reduced + reduced.T)).max()))
+    return out
 
 
 def lumped_rates(pending: list[PendingElement], dof_of: Callable[[str], int],
