@@ -1,8 +1,10 @@
 """The engine: the only layer that imports mujoco (with the plugin loader in it).
 
 scenario -> :func:`build` (typed pending elements wired into an MjSpec, the timestep
-rule) -> :func:`record_many` (one ``mujoco.batch`` recorder) -> the family's reducer
-(one energy ledger) -> :class:`mjcrash.result.Result`. :mod:`.table` maps each scenario
+rule; or, for a 1-D case of a structure already built, :class:`Reparameteriser` /
+:func:`rebuild_like`: the built model's values rewritten, no compile) ->
+:func:`record_many` (one ``mujoco.batch`` recorder) -> the family's reducer (one energy
+ledger) -> :class:`mjcrash.result.Result`. :mod:`.table` maps each scenario
 type to its family (builder, reducer).
 """
 
@@ -26,6 +28,7 @@ from .plugin import ensure_plugin_loaded, plugin_path
 from .record import MEMORY_BUDGET, RECORD, Steps, record_bytes
 from .record import record_many as _record_many
 from .reduce_planar import Kinematics, vehicle_kinematics
+from .reparam import Reparameteriser, rebuild_like
 from .slots import Built, ElementSlot, MassSlot
 from .spec import KEYFRAME
 from .spec import without_crush_actuators as _bare
@@ -48,6 +51,7 @@ __all__ = [
     "MEMORY_BUDGET",
     "MassSlot",
     "RECORD",
+    "Reparameteriser",
     "SimulationError",
     "Steps",
     "TYRE_SLIP",
@@ -66,6 +70,7 @@ __all__ = [
     "record",
     "record_many",
     "record_bytes",
+    "rebuild_like",
     "reduce",
     "register",
     "run",

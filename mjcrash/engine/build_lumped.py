@@ -20,7 +20,7 @@ the leapfrog of the impact from v0. The masses' initial speeds v0 are in
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -51,7 +51,13 @@ from .spec import (
     exact_xml,
     wire,
 )
-from .timestep import choose_timestep, compensate_dampers, lumped_rates, output_rate_for
+from .timestep import (
+    Rates,
+    choose_timestep,
+    compensate_dampers,
+    lumped_rates,
+    output_rate_for,
+)
 
 
 @dataclass(frozen=True)
@@ -68,6 +74,8 @@ class BuiltModel(Built):
     #: half-kick velocities instead, see the module docstring)
     impact_qacc: np.ndarray | None = None
     impact_actuator_force: np.ndarray | None = None
+    #: what it was compiled from (:func:`plan`), for :mod:`.reparam`; None where unknown
+    plan: LumpedPlan | None = field(default=None, compare=False, repr=False)
 
     def to_xml(self) -> str:
         """The model as MJCF; it loads in plain MuJoCo once the plugin is loaded.
@@ -111,32 +119,69 @@ def _masses_of(sc: Scenario) -> list[tuple[Vehicle, float, float]]:
     raise ValueError(f"scenario {type(sc).__name__}: not a 1-D scenario mjcrash can build")
 
 
-def impact_state(model: mujoco.MjModel, masses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def impact_state(model: mujoco.MjModel, masses: np.ndarray,
+                 data: mujoco.MjData | None = None) -> tuple[np.ndarray, np.ndarray]:
     """([nv] accelerations a0 = f / m (m/s^2), [nu] actuator forces (N)) of a compiled
     1-D model at its keyframe state (each dof one mass of ``masses`` kg): the forces f
-    the laws give at the impact state, without the armatures' inertia."""
-    data = mujoco.MjData(model)
+    the laws give at the impact state, without the armatures' inertia. ``data``: a
+    scratch mjData of a model of the same structure (None: a new one)."""
+    data = mujoco.MjData(model) if data is None else data
     mujoco.mj_resetDataKeyframe(model, data, 0)
     mujoco.mj_forward(model, data)
     a0 = (data.qfrc_passive + data.qfrc_actuator) / masses
     return a0, np.array(data.actuator_force)
 
 
-def build(scenario: Scenario) -> BuiltModel:
-    """Compile a 1-D scenario into a MuJoCo model; see the module docstring."""
-    ensure_plugin_loaded()
-    spec = templates.spec("world.xml")
-    spec.modelname = scenario.title or scenario.kind
-    world = spec.worldbody
-    if isinstance(scenario, SledTest):
-        world.add_frame().attach_body(templates.spec("sled.xml").body("sled"), "sled/", "")
-    elif isinstance(scenario, BarrierImpact):
-        world.add_frame().attach_body(templates.spec("barrier.xml").body("barrier"),
-                                      "barrier/", "")
+@dataclass(frozen=True)
+class LumpedPlan:
+    """A 1-D model before any MjSpec exists: what :func:`build` wires and compiles.
 
+    scenario: the one to run (output rate raised where :func:`.timestep.output_rate_for`
+    says, with ``note`` saying why). bodies: the masses in dof order. pending: the
+    tendon-borne laws in tendon order; junction: (vehicle, front element) of each half
+    of a massless pair. pulses: (actuator, mass name, packed pulse) of a sled.
+    masses: [nv] kg. rates, timestep (s): the timestep rule's rates and its step.
+    """
+
+    scenario: Scenario
+    note: str
+    bodies: tuple[LumpedBody, ...]
+    pending: tuple[PendingElement, ...]
+    junction: tuple[tuple[str, SeriesSolid], ...]
+    pulses: tuple[tuple[str, str, np.ndarray], ...]
+    masses: np.ndarray
+    rates: Rates
+    timestep: float
+
+    @property
+    def modelname(self) -> str:
+        return self.scenario.title or self.scenario.kind
+
+    def structure(self) -> tuple:
+        """What fixes the compiled model's layout (object counts, names, order, the
+        joints each tendon spans, the templates, the law kinds and parameter sizes),
+        and nothing a value write can change: plans of equal structure compile to
+        models that differ only in the fields :func:`write_values` writes."""
+        sc = self.scenario
+        elements = []
+        for p in self.pending:
+            law: tuple = ()
+            if p.is_plugin:
+                packed = laws.pack(p.element)
+                law = (float(packed[0]), len(packed))
+            elements.append((p.name, p.vehicle, p.channel, tuple(p.coefs.items()), p.is_plugin,
+                             p.element is None, p.beam is None, type(p.element).__name__, law))
+        return (type(sc).__name__, sc.kind, self.modelname,
+                tuple((b.joint, b.sign, b.interface) for b in self.bodies), tuple(elements),
+                tuple((v, e.name, e.rear) for v, e in self.junction),
+                tuple((a, m, len(q), float(q[0])) for a, m, q in self.pulses))
+
+
+def plan(scenario: Scenario) -> LumpedPlan:
+    """The bodies, laws, pulses and timestep of a 1-D scenario (no MuJoCo call)."""
     massless = isinstance(scenario, VehicleImpact) and scenario.interface == "massless"
 
-    # -- bodies and joints -------------------------------------------------------
+    # -- bodies -------------------------------------------------------------------------
     bodies: list[LumpedBody] = []
     for vehicle, sign, speed in _masses_of(scenario):
         for m in vehicle.masses:
@@ -146,17 +191,6 @@ def build(scenario: Scenario) -> BuiltModel:
             mi = scenario.interface_mass or 0.005 * min(v.total_mass for v in scenario.vehicles)
             bodies.append(LumpedBody(vehicle.name, INTERFACE, mi, sign, 0.0, speed, True,
                                      (0.02, 1.2, 0.3)))
-    for b in bodies:
-        # the block's centre half its length behind the mass's station (picture only)
-        body = world.add_body(name=b.joint, pos=[b.x - b.sign * 0.5 * b.size[0], 0.0, 0.4])
-        body.explicitinertial = True
-        body.mass = b.mass
-        body.inertia = box_inertia(b.mass, b.size)
-        body.add_joint(name=b.joint, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[b.sign, 0.0, 0.0])
-        body.add_geom(
-            name=b.joint, type=mujoco.mjtGeom.mjGEOM_BOX, size=[s / 2 for s in b.size],
-            material="interface" if b.interface else "mass",
-        )
 
     # -- elements ------------------------------------------------------------------
     k_contact = 0.0
@@ -204,45 +238,88 @@ def build(scenario: Scenario) -> BuiltModel:
             name="interface_contact", vehicle="", element=None, channel="interface_contact",
             coefs={f"{va.name}/{INTERFACE}": 1.0, f"{vb.name}/{INTERFACE}": 1.0},
             contact_stiffness=k_contact))
-    wire(spec, pending)
 
-    pulse_specs: list[tuple[str, str, np.ndarray]] = []
+    pulses: list[tuple[str, str, np.ndarray]] = []
     if isinstance(scenario, SledTest):
         for m in scenario.occupant.masses:
             jname = f"{scenario.occupant.name}/{m.name}"
-            aname = f"pulse/{jname}"
-            params = laws.pack_pulse(scenario.pulse, m.mass)
-            add_plugin_actuator(spec, aname, mujoco.mjtTrn.mjTRN_JOINT, jname, params)
-            pulse_specs.append((aname, m.name, params))
-
-    # -- initial conditions as a keyframe -----------------------------------------------
-    spec.add_key(name=KEYFRAME, qvel=[b.speed for b in bodies], qpos=[0.0] * len(bodies))
+            pulses.append((f"pulse/{jname}", m.name, laws.pack_pulse(scenario.pulse, m.mass)))
 
     # -- timestep -----------------------------------------------------------------
     jindex = {b.joint: i for i, b in enumerate(bodies)}
     masses = np.array([b.mass for b in bodies])
     rates = lumped_rates(pending, jindex.__getitem__, np.diag(masses))
-    omega_max = rates.omega_max
     scenario, note = output_rate_for(scenario, rates.omega)
     h = choose_timestep(scenario, rates)
-    spec.option.timestep = h
-    compensate_dampers(spec, pending, h)
-    spec.compiler.saveinertial = True  # model.xml carries the lumped masses
-    model = compile_spec(spec, scenario.kind)
-    a0, force0 = impact_state(model, masses)
-    spec.key(KEYFRAME).qvel = [float(q) for q in model.key_qvel[0] - 0.5 * h * a0]  # half kick
-    model = compile_spec(spec, scenario.kind)
+    return LumpedPlan(scenario=scenario, note=note, bodies=tuple(bodies),
+                      pending=tuple(pending), junction=tuple(junction), pulses=tuple(pulses),
+                      masses=masses, rates=rates, timestep=h)
 
-    # -- index maps -----------------------------------------------------------------------
+
+def model_spec(pl: LumpedPlan) -> mujoco.MjSpec:
+    """The MjSpec of a plan: templates, bodies, laws, pulses, timestep, damper
+    armatures, and the keyframe at the initial speeds v0 (not yet the half kick)."""
+    ensure_plugin_loaded()
+    sc = pl.scenario
+    spec = templates.spec("world.xml")
+    spec.modelname = pl.modelname
+    world = spec.worldbody
+    if isinstance(sc, SledTest):
+        world.add_frame().attach_body(templates.spec("sled.xml").body("sled"), "sled/", "")
+    elif isinstance(sc, BarrierImpact):
+        world.add_frame().attach_body(templates.spec("barrier.xml").body("barrier"),
+                                      "barrier/", "")
+    for b in pl.bodies:
+        body = world.add_body(name=b.joint, pos=body_pos(b))
+        body.explicitinertial = True
+        body.mass = b.mass
+        body.inertia = box_inertia(b.mass, b.size)
+        body.add_joint(name=b.joint, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[b.sign, 0.0, 0.0])
+        body.add_geom(
+            name=b.joint, type=mujoco.mjtGeom.mjGEOM_BOX, size=[s / 2 for s in b.size],
+            material="interface" if b.interface else "mass",
+        )
+    wire(spec, list(pl.pending))
+    for aname, mname, params in pl.pulses:
+        jname = f"{sc.occupant.name}/{mname}"
+        add_plugin_actuator(spec, aname, mujoco.mjtTrn.mjTRN_JOINT, jname, params)
+    spec.add_key(name=KEYFRAME, qvel=[b.speed for b in pl.bodies], qpos=[0.0] * len(pl.bodies))
+    spec.option.timestep = pl.timestep
+    compensate_dampers(spec, pl.pending, pl.timestep)
+    spec.compiler.saveinertial = True  # model.xml carries the lumped masses
+    return spec
+
+
+def body_pos(b: LumpedBody) -> list[float]:
+    """The body's position (m, world): the block's centre half its length behind the
+    mass's station (picture only)."""
+    return [b.x - b.sign * 0.5 * b.size[0], 0.0, 0.4]
+
+
+def build(scenario: Scenario) -> BuiltModel:
+    """Compile a 1-D scenario into a MuJoCo model; see the module docstring."""
+    pl = plan(scenario)
+    spec = model_spec(pl)
+    model = compile_spec(spec, pl.scenario.kind)
+    a0, force0 = impact_state(model, pl.masses)
+    h = pl.timestep
+    spec.key(KEYFRAME).qvel = [float(q) for q in model.key_qvel[0] - 0.5 * h * a0]  # half kick
+    model = compile_spec(spec, pl.scenario.kind)
+    return assemble(pl, spec, model, a0, force0)
+
+
+def assemble(pl: LumpedPlan, spec: mujoco.MjSpec, model: mujoco.MjModel, a0: np.ndarray,
+             force0: np.ndarray) -> BuiltModel:
+    """The built model of a plan from its compiled ``model``: the slots (index maps)."""
     def joint_id(name: str) -> int:
         return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
 
     mass_slots = [MassSlot(vehicle=b.vehicle, name=b.name, mass=b.mass,
                            body=int(model.jnt_bodyid[joint_id(b.joint)]),
                            dof=int(model.jnt_dofadr[joint_id(b.joint)]),
-                           speed=b.speed, interface=b.interface) for b in bodies]
+                           speed=b.speed, interface=b.interface) for b in pl.bodies]
     element_slots = []
-    for p in pending:
+    for p in pl.pending:
         tid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, p.name)
         coef = np.zeros(model.nv)
         for jname, cf in p.coefs.items():
@@ -259,7 +336,7 @@ def build(scenario: Scenario) -> BuiltModel:
                       float(model.tendon_lengthspring[tid][1])),
         )
         if p.name == "junction":
-            for (jv, je), part in zip(junction, ("front", "rear"), strict=False):
+            for (jv, je), part in zip(pl.junction, ("front", "rear"), strict=False):
                 element_slots.append(ElementSlot(vehicle=jv, element=je, name=je.name, part=part,
                                                  channel=f"{jv}/{je.name}", **common))
             continue
@@ -267,11 +344,12 @@ def build(scenario: Scenario) -> BuiltModel:
         element_slots.append(ElementSlot(vehicle=p.vehicle, element=p.element, name=name,
                                          channel=p.channel, **common))
     pulse_slots = []
-    for aname, mname, params in pulse_specs:
+    for aname, mname, params in pl.pulses:
         aid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, aname)
         slot = next(s for s in mass_slots if s.name == mname and not s.interface)
         pulse_slots.append(PulseSlot(mass=slot, actuator=aid, params=params))
     return BuiltModel(
-        scenario=scenario, spec=spec, model=model, timestep=h, omega_max=omega_max,
-        elements=tuple(element_slots), masses=tuple(mass_slots), pulses=tuple(pulse_slots),
-        note=note, impact_qacc=a0, impact_actuator_force=force0)
+        scenario=pl.scenario, spec=spec, model=model, timestep=pl.timestep,
+        omega_max=pl.rates.omega_max, elements=tuple(element_slots),
+        masses=tuple(mass_slots), pulses=tuple(pulse_slots), note=pl.note,
+        impact_qacc=a0, impact_actuator_force=force0, plan=pl)
