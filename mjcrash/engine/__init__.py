@@ -28,7 +28,7 @@ from .plugin import ensure_plugin_loaded, plugin_path
 from .record import MEMORY_BUDGET, RECORD, Steps, record_bytes
 from .record import record_many as _record_many
 from .reduce_planar import Kinematics, vehicle_kinematics
-from .reparam import Reparameteriser, rebuild_like
+from .reparam import CaseBuilder, Reparameteriser, rebuild_like
 from .slots import Built, ElementSlot, MassSlot
 from .spec import KEYFRAME
 from .spec import without_crush_actuators as _bare
@@ -39,6 +39,7 @@ __all__ = [
     "Built",
     "BuiltModel",
     "BuiltModel3D",
+    "CaseBuilder",
     "CONTACT_IMPEDANCE",
     "ENERGY_TOLERANCE",
     "ElementSlot",

@@ -124,6 +124,10 @@ class Reparameteriser:
         pl = self.plan_of(scenario)
         if pl is None:
             return family_of(scenario).build(scenario)
+        return self.from_plan(pl)
+
+    def from_plan(self, pl: LumpedPlan) -> BuiltModel:
+        """The built model of a plan of the template's structure (not checked here)."""
         model = copy.copy(self.template.model)
         self.write(model, pl)
         a0, force0 = impact_state(model, pl.masses, self.data)
@@ -264,6 +268,29 @@ def set_stat(model: mujoco.MjModel, data: mujoco.MjData) -> None:
         stat.meaninertia /= model.nv
 
 
+class CaseBuilder:
+    """Builds the cases of a sweep: the first case of each 1-D structure in full, the
+    others derived from it (:class:`Reparameteriser`); other families in full. Not
+    thread-safe: one per thread."""
+
+    def __init__(self) -> None:
+        self._reps: dict[tuple, Reparameteriser | None] = {}
+
+    def __call__(self, scenario: Scenario) -> Built:
+        """The built model of ``scenario``, equal to ``build(scenario)``."""
+        if family_of(scenario).build is not build_lumped:
+            return family_of(scenario).build(scenario)
+        pl = plan(scenario)
+        key = pl.structure()
+        rep = self._reps.get(key)
+        if rep is not None:
+            return rep.from_plan(pl)
+        built = build_lumped(scenario)
+        if key not in self._reps:
+            self._reps[key] = Reparameteriser.of(built)
+        return built
+
+
 def rebuild_like(template: Built, scenario: Scenario) -> Built:
     """The built model of ``scenario``, derived from ``template`` by writing the fields
     that differ where both have one structure, else a full build
@@ -273,4 +300,4 @@ def rebuild_like(template: Built, scenario: Scenario) -> Built:
     return family_of(scenario).build(scenario) if rep is None else rep(scenario)
 
 
-__all__ = ["Reparameteriser", "rebuild_like", "set_stat"]
+__all__ = ["CaseBuilder", "Reparameteriser", "rebuild_like", "set_stat"]

@@ -17,7 +17,7 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from types import SimpleNamespace
 from typing import Any
 
@@ -31,6 +31,9 @@ CaseRunner = Callable[[Mapping[str, Any], Mapping[str, float]], dict[str, Any]]
 #: scenario kinds that run as one mujoco.batch group; the others (3D) run one per thread
 #: (the Warp engine runs these kinds only: :data:`mjcrash.engine.warp.KINDS`)
 BATCHED_KINDS = ("rigid_barrier", "vehicle_to_vehicle", "sled")
+#: cases per C thread in one rollout batch of :func:`run_chunk` (small batches overlap the
+#: Python work of the others and bound the records held at once)
+ROLLOUT_BATCH = 4
 #: the most cases the Warp engine runs as the worlds of one MJWarp model (its device
 #: and host records are bounded as well: :func:`mjcrash.engine.warp.record_cases`)
 WARP_MAX_WORLDS = 1024
@@ -38,12 +41,21 @@ WARP_MAX_WORLDS = 1024
 
 def _engine() -> SimpleNamespace:
     """The engine functions the sweep calls (the one place that names them)."""
-    from ..engine import SimulationError, build, nsteps, record_many, reduce, simulate, warp
+    from ..engine import (
+        CaseBuilder,
+        SimulationError,
+        build,
+        nsteps,
+        record_many,
+        reduce,
+        simulate,
+        warp,
+    )
     from ..metrics import metrics
 
     return SimpleNamespace(build=build, metrics=metrics, simulate=simulate, nsteps=nsteps,
                            record_many=record_many, reduce=reduce, warp=warp,
-                           SimulationError=SimulationError)
+                           CaseBuilder=CaseBuilder, SimulationError=SimulationError)
 
 
 def preload() -> None:
@@ -112,49 +124,85 @@ def run_chunk(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, float]],
               nthread: int) -> list[dict[str, Any]]:
     """Run cases in mujoco.batch C threads, grouped by structure and step count (1-D), or
     one per Python thread (3D: their C rollouts overlap); rows in the order of ``chunk``.
-    Results are bit for bit those of :func:`run_case`."""
+    Results are bit for bit those of :func:`run_case`.
+
+    1-D cases: the first of each structure is built in full, the others derived from it
+    by writing values (``engine.CaseBuilder``, no compile). Each group runs in batches
+    of :data:`ROLLOUT_BATCH` cases per thread, on a background thread, so that the
+    Python work (building the next cases, reducing the finished ones) overlaps the C
+    rollouts; a batch's records are freed once it is reduced."""
     eng = _engine()
     rows: list[dict[str, Any]] = [case_params(values) for values in chunk]
+    size = ROLLOUT_BATCH * max(1, nthread)
     groups: dict[tuple, list[tuple[int, Any]]] = {}
     alone: list[int] = []
+    batches: list[tuple[list[tuple[int, Any]], Future]] = []
+    builder = eng.CaseBuilder()
     t0 = time.perf_counter()
-    for i, values in enumerate(chunk):
-        try:
-            sc = scenefile.from_dict(apply(scene, values), source="sweep case")
-            if sc.kind not in BATCHED_KINDS:
-                alone.append(i)
-                continue
-            built = eng.build(sc)
-            m = built.model
-            sig = (eng.nsteps(built), built.timestep, m.nq, m.nu, m.ntendon, m.npluginstate)
-            groups.setdefault(sig, []).append((i, built))
-        except Exception as exc:
-            rows[i].update(status="error", error=_message(exc), wall_time=0.0)
-    if alone:
-        pool = ThreadPoolExecutor(max_workers=max(1, nthread))
-        try:
-            futures = [pool.submit(run_case, scene, chunk[j]) for j in alone]
-            for i, fut in zip(alone, futures, strict=True):
-                rows[i] = fut.result()
-        finally:  # on Ctrl-C: drop the cases not started, wait only for the running ones
-            pool.shutdown(wait=True, cancel_futures=True)
-    for members in groups.values():
-        try:
-            steps = eng.record_many([b for _, b in members], nthread=nthread)
-        except Exception as exc:  # not expected: the group shares one structure
-            for i, _built in members:
-                rows[i].update(status="error", error=_message(exc))
-            continue
-        for (i, built), st in zip(members, steps, strict=True):
+    rollouts = ThreadPoolExecutor(max_workers=1)
+    try:
+        for i, values in enumerate(chunk):
             try:
-                rows[i].update(flatten_metrics(eng.metrics(eng.reduce(built, st))))
-                rows[i]["status"], rows[i]["error"] = "ok", ""
-            except Exception as exc:  # as run_case: the row records it
-                rows[i]["status"], rows[i]["error"] = "error", _message(exc)
+                sc = scenefile.from_dict(apply(scene, values), source="sweep case")
+                if sc.kind not in BATCHED_KINDS:
+                    alone.append(i)
+                    continue
+                built = builder(sc)
+                m = built.model
+                sig = (eng.nsteps(built), built.timestep, m.nq, m.nu, m.ntendon,
+                       m.npluginstate)
+                members = groups.setdefault(sig, [])
+                members.append((i, built))
+                if len(members) == size:
+                    batches.append((members, rollouts.submit(
+                        eng.record_many, [b for _, b in members], nthread=nthread)))
+                    groups[sig] = []
+            except Exception as exc:
+                rows[i].update(status="error", error=_message(exc), wall_time=0.0)
+        for members in groups.values():
+            if members:
+                batches.append((members, rollouts.submit(
+                    eng.record_many, [b for _, b in members], nthread=nthread)))
+        if alone:
+            _run_alone(scene, chunk, alone, rows, nthread)
+        while batches:
+            members, fut = batches.pop(0)
+            _reduce_batch(eng, members, fut, rows)
+    finally:  # on Ctrl-C: drop the batches not started, wait only for the running one
+        rollouts.shutdown(wait=True, cancel_futures=True)
     elapsed = (time.perf_counter() - t0) / max(len(chunk), 1)
     for row in rows:
         row.setdefault("wall_time", elapsed)
     return rows
+
+
+def _run_alone(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, float]],
+               alone: list[int], rows: list[dict[str, Any]], nthread: int) -> None:
+    """The cases that run one per Python thread (3D), into ``rows``."""
+    pool = ThreadPoolExecutor(max_workers=max(1, nthread))
+    try:
+        futures = [pool.submit(run_case, scene, chunk[j]) for j in alone]
+        for i, fut in zip(alone, futures, strict=True):
+            rows[i] = fut.result()
+    finally:  # on Ctrl-C: drop the cases not started, wait only for the running ones
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _reduce_batch(eng: SimpleNamespace, members: list[tuple[int, Any]], fut: Future,
+                  rows: list[dict[str, Any]]) -> None:
+    """Wait for a batch's rollout and reduce its cases into ``rows``."""
+    try:
+        steps = fut.result()
+    except Exception as exc:  # not expected: the batch shares one structure
+        for i, _built in members:
+            rows[i].update(status="error", error=_message(exc))
+        return
+    for (i, built), st in zip(members, steps, strict=True):
+        try:
+            rows[i].update(flatten_metrics(eng.metrics(eng.reduce(built, st))))
+            rows[i]["status"], rows[i]["error"] = "ok", ""
+        except Exception as exc:  # as run_case: the row records it
+            rows[i]["status"], rows[i]["error"] = "error", _message(exc)
 
 
 def warp_engine(device: str | None = None, kind: str | None = None) -> str:
@@ -213,5 +261,6 @@ def run_task(scene: Mapping[str, Any], cases: Sequence[Mapping[str, float]],
     return [case_runner(scene, c) for c in cases]
 
 
-__all__ = ["BATCHED_KINDS", "CaseRunner", "WARP_MAX_WORLDS", "error_row", "flatten_metrics",
-           "preload", "run_case", "run_chunk", "run_chunk_warp", "run_task", "warp_engine"]
+__all__ = ["BATCHED_KINDS", "CaseRunner", "ROLLOUT_BATCH", "WARP_MAX_WORLDS", "error_row",
+           "flatten_metrics", "preload", "run_case", "run_chunk", "run_chunk_warp", "run_task",
+           "warp_engine"]
