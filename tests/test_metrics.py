@@ -89,3 +89,27 @@ def test_olc_of_a_constant_deceleration_pulse() -> None:
     t1 = math.sqrt(0.13 / a)
     assert t1 * (1 + a / (a * 0.13 / 0.47)) < v / a, "the vehicle still brakes at t2"
     assert vm.olc == pytest.approx(a * (1 + 0.13 / 0.47), rel=5e-3), "OLC = 1.277 A"
+
+
+def test_metrics_many_equal_the_metrics_of_each_result() -> None:
+    # the reference: metrics() of each Result alone; metrics_many filters the CFC 60
+    # decelerations of the 1-D Results together (12 or more of one length)
+    from dataclasses import replace
+
+    import numpy as np
+
+    from mjcrash.metrics import metrics_many
+
+    base = scenes.load("frontal_56kph")
+    results = [simulate(replace(base, speed=base.speed * (0.8 + 0.03 * i))) for i in range(12)]
+    results += [simulate(scenes.load("truck_into_car")), simulate(scenes.load("tesw_sled_front"))]
+    many = metrics_many(results)
+    assert len(many) == len(results)
+    for k, (r, m) in enumerate(zip(results, many, strict=True)):
+        one = metrics(r).to_dict()
+        got = m.to_dict()
+        assert one.keys() == got.keys()
+        for key in one:
+            assert one[key] == got[key], f"result {k} ({r.scenario.kind}): {key}"
+    assert many[0].vehicles[0].peak_deceleration_cfc60 is not None
+    assert np.isfinite(many[0].vehicles[0].peak_deceleration_cfc60)

@@ -450,3 +450,28 @@ def test_iso18571_bad_inputs():
         P.iso18571(r, r[:-1], FS)
     with pytest.raises(ValueError, match="all samples are zero"):
         P.iso18571(np.zeros(100), np.ones(100), FS)
+
+
+@pytest.mark.parametrize("pad", ["odd", "even", "none"])
+@pytest.mark.parametrize("cfc", [60, 180])
+def test_filter_many_rows_are_the_filter_of_each_row(pad, cfc):
+    # the reference: cfc_filter one record at a time; the vectorised filter runs the
+    # same operations in the same order, so the rows must agree to the bit
+    rng = np.random.default_rng(cfc)
+    x = np.cumsum(rng.normal(size=(13, 700)), axis=1)
+    many = P.cfc_filter_many(x, 10000.0, cfc, pad=pad)
+    assert many.shape == x.shape
+    for b, row in enumerate(x):
+        one = P.cfc_filter(row, 10000.0, cfc, pad=pad)
+        assert np.array_equal(many[b], one), f"row {b}: max |diff| {np.abs(many[b] - one).max()}"
+
+
+def test_filter_many_refuses_what_the_filter_refuses():
+    with pytest.raises(ValueError, match="too short"):
+        P.cfc_filter_many(np.zeros((3, 50)), 10000.0, 60)
+    bad = np.zeros((2, 500))
+    bad[1, 7] = np.nan
+    with pytest.raises(ValueError, match="sample 7"):
+        P.cfc_filter_many(bad, 10000.0, 60)
+    with pytest.raises(ValueError, match="records, samples"):
+        P.cfc_filter_many(np.zeros(500), 10000.0, 60)

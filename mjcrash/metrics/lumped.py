@@ -30,13 +30,18 @@ changed on its own (an output rate raised for a short natural period).
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
 from ..model import BARRIER, BarrierImpact, SledTest, Vehicle, VehicleImpact
-from ..pulse import cfc_filter, olc
+from ..pulse import cfc_filter, cfc_filter_many, olc
 from ..result import INTERFACE, Result
+
+#: records of one length from which :func:`metrics_lumped_many` filters them together (the
+#: vectorised filter pays from about ten)
+MANY_FROM = 12
 
 
 @dataclass(frozen=True)
@@ -114,13 +119,23 @@ def _separation(result: Result, vehicle: Vehicle, after: int) -> float | None:
     return float(result.time[max(last + 1, after)])
 
 
+def deceleration_channel(result: Result, vehicle: Vehicle) -> str:
+    """The channel of the vehicle's reference acceleration (ground frame) its pulse
+    metrics read."""
+    base = f"{vehicle.name}/{vehicle.reference}"
+    return f"{base}/a_abs" if f"{base}/a_abs" in result.channels else f"{base}/a"
+
+
 def vehicle_metrics(result: Result, vehicle: Vehicle, impact_speed: float,
-                    front: np.ndarray | None = None) -> VehicleMetrics:
-    """Metrics of one vehicle; ``front``: [n] displacement of its front end (m)."""
+                    front: np.ndarray | None = None, *,
+                    a60: np.ndarray | None = None) -> VehicleMetrics:
+    """Metrics of one vehicle; ``front``: [n] displacement of its front end (m);
+    ``a60``: [n] its reference acceleration already filtered CFC 60 (m/s^2; None: filter
+    it here)."""
     t = result.time
     ref = vehicle.reference
     base = f"{vehicle.name}/{ref}"
-    a = result[f"{base}/a_abs"] if f"{base}/a_abs" in result.channels else result[f"{base}/a"]
+    a = result[deceleration_channel(result, vehicle)]
     v = result[f"{base}/v"]
     x = result[f"{base}/x"]
     crush = x - (front if front is not None else 0.0)
@@ -135,14 +150,14 @@ def vehicle_metrics(result: Result, vehicle: Vehicle, impact_speed: float,
                 for e in vehicle.elements}
     peak60 = time60 = None
     rate = result.scenario.output_rate
-    if rate >= 600.0:
+    if rate >= 600.0 and a60 is None:
         try:
             a60 = cfc_filter(a, rate, 60)
         except ValueError:  # a record too short for the filter's padding
             a60 = None
-        if a60 is not None:
-            j = int(np.argmax(-a60))
-            peak60, time60 = float(-a60[j]), float(t[j])
+    if rate >= 600.0 and a60 is not None:
+        j = int(np.argmax(-a60))
+        peak60, time60 = float(-a60[j]), float(t[j])
     olc_value = None
     if impact_speed > 0:
         try:
@@ -193,8 +208,48 @@ def plausibility(result: Result) -> tuple[str, ...]:
     return tuple(out)
 
 
-def metrics_lumped(result: Result) -> Metrics:
-    """All metrics of a 1-D Result (see the module docstring)."""
+def _vehicles(result: Result) -> tuple[Vehicle, ...]:
+    """The vehicles of a 1-D Result that have pulse metrics (none for a sled test)."""
+    sc = result.scenario
+    if isinstance(sc, BarrierImpact):
+        return (sc.vehicle,)
+    if isinstance(sc, VehicleImpact):
+        return tuple(sc.vehicles)
+    return ()
+
+
+def metrics_lumped_many(results: Sequence[Result]) -> list[Metrics]:
+    """:func:`metrics_lumped` of each Result, the CFC 60 filter of the reference
+    decelerations vectorised across the Results (:func:`mjcrash.pulse.cfc_filter_many`
+    over those of one length and output rate): equal to the one-by-one metrics. A group
+    the filter refuses (too short) is filtered one by one, as :func:`vehicle_metrics`
+    does."""
+    groups: dict[tuple[int, float], list[tuple[int, Vehicle]]] = {}
+    for k, r in enumerate(results):
+        if r.scenario.output_rate >= 600.0:
+            for veh in _vehicles(r):
+                groups.setdefault((len(r.time), r.scenario.output_rate), []).append((k, veh))
+    filtered: list[dict[str, np.ndarray]] = [{} for _ in results]
+    for (_n, rate), members in groups.items():
+        if len(members) < MANY_FROM:
+            continue
+        signals = np.array([results[k][deceleration_channel(results[k], veh)]
+                            for k, veh in members])
+        try:
+            a60 = cfc_filter_many(signals, rate, 60)
+        except ValueError:  # too short, or not finite: vehicle_metrics says so, one by one
+            continue
+        for (k, veh), row in zip(members, a60, strict=True):
+            filtered[k][veh.name] = row
+    return [metrics_lumped(r, cfc60=f) for r, f in zip(results, filtered, strict=True)]
+
+
+def metrics_lumped(result: Result, *, cfc60: Mapping[str, np.ndarray] | None = None
+                   ) -> Metrics:
+    """All metrics of a 1-D Result (see the module docstring); ``cfc60``: vehicle name
+    -> its reference acceleration filtered CFC 60 (:func:`metrics_lumped_many`), where
+    already computed."""
+    cfc60 = cfc60 or {}
     sc = result.scenario
     e0 = float(result["energy/kinetic"][0])
     absorbed = float(result["energy/absorbed"][-1])
@@ -203,14 +258,16 @@ def metrics_lumped(result: Result) -> Metrics:
                   initial_kinetic_energy=e0, absorbed_energy=absorbed,
                   warnings=plausibility(result), notes=notes)
     if isinstance(sc, BarrierImpact):
-        return Metrics(vehicles=(vehicle_metrics(result, sc.vehicle, sc.speed),), **common)
+        return Metrics(vehicles=(vehicle_metrics(result, sc.vehicle, sc.speed,
+                                                 a60=cfc60.get(sc.vehicle.name)),), **common)
     if isinstance(sc, VehicleImpact):
         va, vb = sc.vehicles
         # a vehicle's own restitution and ESW are barrier-test notions: in a collision
         # the relative restitution and the mutual crush below are the meaningful ones
         vms = tuple(
             replace(vehicle_metrics(result, veh, speed,
-                                    front=result[f"{veh.name}/{INTERFACE}/x"]),
+                                    front=result[f"{veh.name}/{INTERFACE}/x"],
+                                    a60=cfc60.get(veh.name)),
                     restitution=None, esw=None, rebound_velocity=None, rebound_velocity_cm=None)
             for veh, speed in ((va, sc.speed_a), (vb, sc.speed_b)))
         approach = result[f"{va.name}/{va.reference}/x"] + result[f"{vb.name}/{vb.reference}/x"]

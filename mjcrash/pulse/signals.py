@@ -150,6 +150,16 @@ def cfc_filter(signal: object, sample_rate: float, cfc: float = 60, *,
     (or than 3), and a sample rate below 10 x CFC.
     """
     x = as_signal(signal, "signal", min_len=3)
+    coefficients, n_pad = _cfc_setup(x.size, sample_rate, cfc, standard, pad, pad_time)
+    y = difference_pass(pad_signal(x, n_pad, pad), coefficients)
+    y = difference_pass(y[::-1], coefficients)[::-1]
+    return y[n_pad:n_pad + x.size] if n_pad else y
+
+
+def _cfc_setup(n: int, sample_rate: float, cfc: float, standard: str, pad: str,
+               pad_time: float | None) -> tuple[tuple[float, float, float, float, float], int]:
+    """(difference-equation coefficients, end padding in samples) of :func:`cfc_filter`
+    for a record of n samples; ValueError as it documents."""
     a0, a1, a2, b1, b2 = cfc_coefficients(cfc, sample_rate, standard=standard)
     fs = float(sample_rate)
     if pad not in ("odd", "even", "none"):
@@ -160,15 +170,65 @@ def cfc_filter(signal: object, sample_rate: float, cfc: float = 60, *,
     if pad_time < 0:
         raise ValueError(f"pad_time = {pad_time!r}: must be >= 0")
     n_pad = 0 if pad == "none" else math.ceil(pad_time * fs - 1e-9)
-    if n_pad >= x.size:
+    if n_pad >= n:
         raise ValueError(
-            f"signal: {x.size} samples ({x.size / fs * 1e3:g} ms) is too short for the "
+            f"signal: {n} samples ({n / fs * 1e3:g} ms) is too short for the "
             f"{pad_time * 1e3:g} ms ({n_pad} samples) end padding; need more than "
             f"{n_pad} samples, or pass a shorter pad_time / pad='none'")
-    coefficients = (a0, a1, a2, b1, b2)
-    y = difference_pass(pad_signal(x, n_pad, pad), coefficients)
-    y = difference_pass(y[::-1], coefficients)[::-1]
-    return y[n_pad:n_pad + x.size] if n_pad else y
+    return (a0, a1, a2, b1, b2), n_pad
+
+
+def difference_pass_many(x: np.ndarray, coefficients: tuple[float, float, float, float, float]
+                         ) -> np.ndarray:
+    """:func:`difference_pass` of every row of x [B, n] at once: the recursion runs along
+    the samples with numpy across the rows, the same operations in the same order, so
+    each row of the result is bit for bit :func:`difference_pass` of that row. Pays
+    from about ten rows (a numpy call per term and sample instead of a float one)."""
+    a0, a1, a2, b1, b2 = coefficients
+    cols = np.ascontiguousarray(np.asarray(x, dtype=float).T)  # [n, B]
+    # the input terms of every sample at once, in the order of the sum of the scalar
+    # pass: ((a0 x[i] + a1 x[i-1]) + a2 x[i-2]) + b1 y[i-1] + b2 y[i-2]
+    x1 = np.concatenate([cols[:1], cols[:-1]])
+    x2 = np.concatenate([cols[:1], cols[:1], cols[:-2]])[: len(cols)]
+    fir = a0 * cols + a1 * x1 + a2 * x2
+    out = np.empty_like(cols)
+    tmp = np.empty(cols.shape[1])
+    y1 = y2 = cols[0]
+    for i in range(cols.shape[0]):
+        yi = out[i]
+        np.multiply(y1, b1, out=yi)
+        np.add(fir[i], yi, out=yi)
+        np.multiply(y2, b2, out=tmp)
+        np.add(yi, tmp, out=yi)
+        y2, y1 = y1, yi
+    return out.T
+
+
+def cfc_filter_many(signals: object, sample_rate: float, cfc: float = 60, *,
+                    standard: str = "SAE_J211", pad: Literal["odd", "even", "none"] = "odd",
+                    pad_time: float | None = None) -> np.ndarray:
+    """:func:`cfc_filter` of every row of ``signals`` [B, n] (records of one length and
+    sample rate, e.g. the same channel of a sweep's cases), vectorised across the rows:
+    row b of the result [B, n] is bit for bit ``cfc_filter(signals[b], ...)``. Raises
+    the ValueError :func:`cfc_filter` raises, for non-finite samples as well."""
+    x = np.asarray(signals, dtype=float)
+    if x.ndim != 2:
+        raise ValueError(f"signals: shape {x.shape}, need [records, samples]")
+    if x.shape[1] < 3 or not np.all(np.isfinite(x)):
+        for row in x:  # the message of the single-record check
+            as_signal(row, "signal", min_len=3)
+    coefficients, n_pad = _cfc_setup(x.shape[1], sample_rate, cfc, standard, pad, pad_time)
+    if n_pad and pad != "none":
+        left, right = x[:, n_pad:0:-1], x[:, -2:-n_pad - 2:-1]
+        if pad == "odd":
+            left = 2.0 * x[:, :1] - left
+            right = 2.0 * x[:, -1:] - right
+        x_pad = np.concatenate([left, x, right], axis=1)
+    else:
+        x_pad = x
+    y = difference_pass_many(x_pad, coefficients)
+    y = difference_pass_many(y[:, ::-1], coefficients)[:, ::-1]
+    return y[:, n_pad:n_pad + x.shape[1]] if n_pad else y
 
 
 # ---------------------------------------------------------------------------------
