@@ -34,6 +34,8 @@ BATCHED_KINDS = ("rigid_barrier", "vehicle_to_vehicle", "sled")
 #: cases per C thread in one rollout batch of :func:`run_chunk` (small batches overlap the
 #: Python work of the others and bound the records held at once)
 ROLLOUT_BATCH = 4
+#: reduced cases whose metrics :func:`run_chunk` computes together (vectorised filters)
+METRICS_BATCH = 32
 #: the most cases the Warp engine runs as the worlds of one MJWarp model (its device
 #: and host records are bounded as well: :func:`mjcrash.engine.warp.record_cases`)
 WARP_MAX_WORLDS = 1024
@@ -51,9 +53,10 @@ def _engine() -> SimpleNamespace:
         simulate,
         warp,
     )
-    from ..metrics import metrics
+    from ..metrics import metrics, metrics_many
 
-    return SimpleNamespace(build=build, metrics=metrics, simulate=simulate, nsteps=nsteps,
+    return SimpleNamespace(build=build, metrics=metrics, metrics_many=metrics_many,
+                           simulate=simulate, nsteps=nsteps,
                            record_many=record_many, reduce=reduce, warp=warp,
                            CaseBuilder=CaseBuilder, SimulationError=SimulationError)
 
@@ -130,7 +133,9 @@ def run_chunk(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, float]],
     by writing values (``engine.CaseBuilder``, no compile). Each group runs in batches
     of :data:`ROLLOUT_BATCH` cases per thread, on a background thread, so that the
     Python work (building the next cases, reducing the finished ones) overlaps the C
-    rollouts; a batch's records are freed once it is reduced."""
+    rollouts; a batch's records are freed once it is reduced. The metrics of
+    :data:`METRICS_BATCH` reduced cases at a time are computed together
+    (``metrics_many``)."""
     eng = _engine()
     rows: list[dict[str, Any]] = [case_params(values) for values in chunk]
     size = ROLLOUT_BATCH * max(1, nthread)
@@ -165,9 +170,13 @@ def run_chunk(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, float]],
                     eng.record_many, [b for _, b in members], nthread=nthread)))
         if alone:
             _run_alone(scene, chunk, alone, rows, nthread)
+        reduced: list[tuple[int, Any]] = []
         while batches:
             members, fut = batches.pop(0)
-            _reduce_batch(eng, members, fut, rows)
+            reduced += _reduce_batch(eng, members, fut, rows)
+            if len(reduced) >= METRICS_BATCH or not batches:
+                _metrics_rows(eng, reduced, rows)
+                reduced = []
     finally:  # on Ctrl-C: drop the batches not started, wait only for the running one
         rollouts.shutdown(wait=True, cancel_futures=True)
     elapsed = (time.perf_counter() - t0) / max(len(chunk), 1)
@@ -189,17 +198,35 @@ def _run_alone(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, float]],
 
 
 def _reduce_batch(eng: SimpleNamespace, members: list[tuple[int, Any]], fut: Future,
-                  rows: list[dict[str, Any]]) -> None:
-    """Wait for a batch's rollout and reduce its cases into ``rows``."""
+                  rows: list[dict[str, Any]]) -> list[tuple[int, Any]]:
+    """Wait for a batch's rollout and reduce its cases: [(row index, Result)]; a case
+    that fails is an error row."""
     try:
         steps = fut.result()
     except Exception as exc:  # not expected: the batch shares one structure
         for i, _built in members:
             rows[i].update(status="error", error=_message(exc))
-        return
+        return []
+    out = []
     for (i, built), st in zip(members, steps, strict=True):
         try:
-            rows[i].update(flatten_metrics(eng.metrics(eng.reduce(built, st))))
+            out.append((i, eng.reduce(built, st)))
+        except Exception as exc:  # as run_case: the row records it
+            rows[i]["status"], rows[i]["error"] = "error", _message(exc)
+    return out
+
+
+def _metrics_rows(eng: SimpleNamespace, reduced: list[tuple[int, Any]],
+                  rows: list[dict[str, Any]]) -> None:
+    """The metrics of reduced cases into their rows, computed together
+    (``metrics_many``: equal to one by one); should that fail, one by one."""
+    try:
+        many = eng.metrics_many([r for _, r in reduced])
+    except Exception:  # a case the batch cannot take: each case says for itself
+        many = [None] * len(reduced)
+    for (i, result), m in zip(reduced, many, strict=True):
+        try:
+            rows[i].update(flatten_metrics(m if m is not None else eng.metrics(result)))
             rows[i]["status"], rows[i]["error"] = "ok", ""
         except Exception as exc:  # as run_case: the row records it
             rows[i]["status"], rows[i]["error"] = "error", _message(exc)
@@ -261,6 +288,6 @@ def run_task(scene: Mapping[str, Any], cases: Sequence[Mapping[str, float]],
     return [case_runner(scene, c) for c in cases]
 
 
-__all__ = ["BATCHED_KINDS", "CaseRunner", "ROLLOUT_BATCH", "WARP_MAX_WORLDS", "error_row",
-           "flatten_metrics", "preload", "run_case", "run_chunk", "run_chunk_warp", "run_task",
-           "warp_engine"]
+__all__ = ["BATCHED_KINDS", "CaseRunner", "METRICS_BATCH", "ROLLOUT_BATCH", "WARP_MAX_WORLDS",
+           "error_row", "flatten_metrics", "preload", "run_case", "run_chunk", "run_chunk_warp",
+           "run_task", "warp_engine"]

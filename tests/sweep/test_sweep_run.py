@@ -82,6 +82,30 @@ def test_sweep_equals_cases_run_one_by_one(base, tmp_path) -> None:
                 f"case {case}: {k} = {row[k]!r} in the sweep, {v!r} alone"
 
 
+def test_run_chunk_rows_equal_run_case_rows(base) -> None:
+    # the reference: run_case (a fresh build, one reduction, metrics alone); run_chunk
+    # derives the models, rolls out in background batches and filters the metrics of
+    # 14 cases together; a failing case (a scale <= 0) stays an error row in its place
+    from mjcrash.sweep.cases import run_case, run_chunk
+
+    rng = np.random.default_rng(3)
+    cases = [{"speed": float(rng.uniform(40, 64)) * KPH,
+              "cabin.mass": float(rng.uniform(1000, 1300)),
+              "front_rails.scale": float(rng.uniform(0.8, 1.2))} for _ in range(14)]
+    cases[5]["front_rails.scale"] = -1.0
+    scene = scenefile.to_dict(base)
+    rows = run_chunk(scene, cases, 2)
+    for case, row in zip(cases, rows, strict=True):
+        alone = run_case(scene, case)
+        assert row.keys() == alone.keys(), case
+        for k, v in alone.items():
+            if k == "wall_time":
+                continue
+            assert row[k] == v or (isinstance(v, float) and np.isnan(v) and np.isnan(row[k])), \
+                f"case {case}: {k} = {row[k]!r} from run_chunk, {v!r} from run_case"
+    assert rows[5]["status"] == "error" and "scale must be > 0" in rows[5]["error"]
+
+
 def test_scale_multiplies_the_loading_forces(base) -> None:
     d = sweep.apply(scenefile.to_dict(base), {"front_rails.scale": 2.0})
     rails = next(e for e in d["vehicle"][0]["element"] if e["name"] == "front_rails")
