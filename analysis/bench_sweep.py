@@ -5,6 +5,7 @@ Run from the repository root (about 10-20 minutes on a busy 2-core box)::
 
     python analysis/bench_sweep.py [--cases-1d 1000] [--cases-3d 200] [--repeats 3]
                                    [--no-dask] [--no-crossover] [--sizes-1d 8,32,...]
+                                   [--report PATH]
 
 Measured side by side in one run, each figure the median of ``--repeats`` runs (the
 machine is shared and noisy):
@@ -25,7 +26,7 @@ machine is shared and noisy):
   (``mjcrash.sweep.executors.choose_executor``: it should track the faster of the two).
 * The CPU time of starting one worker process (``WORKER_START_S`` in the rule).
 
-Writes ``analysis/report/bench_sweep.md``.
+Writes ``analysis/report/bench_sweep.md`` (``--report``: elsewhere).
 """
 
 from __future__ import annotations
@@ -142,6 +143,9 @@ def main() -> int:
     ap.add_argument("--sizes-1d", default="8,32,128,512,1024",
                     help="crossover sweep sizes, 1-D (comma-separated)")
     ap.add_argument("--sizes-3d", default="4,16,64,256", help="crossover sweep sizes, 3-D")
+    ap.add_argument("--report", type=Path, default=REPORT,
+                    help=f"where to write the report (default {REPORT.name} in analysis/report; "
+                         "small trial runs go elsewhere)")
     args = ap.parse_args()
 
     cores = os.cpu_count() or 1
@@ -248,8 +252,8 @@ def main() -> int:
               "processes' fair share of a machine with `others` of load beside the sweep).",
               ""]
     text = "\n".join(lines) + "\n"
-    REPORT.parent.mkdir(parents=True, exist_ok=True)
-    REPORT.write_text(text)
+    args.report.parent.mkdir(parents=True, exist_ok=True)
+    args.report.write_text(text)
     print(text)
     return 0
 
