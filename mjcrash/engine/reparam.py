@@ -79,7 +79,7 @@ def _tendon_values(p: PendingElement, h: float) -> tuple[float, float, tuple[flo
     return k, c, deadband(p.element), (0.5 * h * c if is_compensated(p) else 0.0)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Reparameteriser:
     """Derives models of one structure from a built 1-D ``template`` (see the module
     docstring): ``reparameteriser(scenario)`` is the case's built model, equal to
