@@ -209,9 +209,8 @@ def _dist(a: np.ndarray, b: np.ndarray) -> float:
 def set_stat(model: mujoco.MjModel, data: mujoco.MjData) -> None:
     """Recompute ``model.stat`` (center, extent m; meansize m; meanmass kg; meaninertia)
     at qpos0 as the MuJoCo compiler does (its ``setStat``, which ``mj_setConst`` does not
-    run), in the same floating-point order. Planes, height fields and flexes, which
-    the 1-D models have none of beyond the templates' planes, follow the compiler's
-    rules for planes only."""
+    run), in the same floating-point order. ``data``: a scratch mjData of the model.
+    Height fields and flexes (no 1-D model has one) are refused (ValueError)."""
     data.qpos[:] = model.qpos0
     mujoco.mj_forward(model, data)
     lo, hi = [1e10] * 3, [-1e10] * 3
