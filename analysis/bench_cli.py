@@ -8,7 +8,11 @@ Run from the repository root with the venv's python::
     python analysis/bench_cli.py [--repeats 5]
 
 Each command runs as a subprocess REPEATS times, interleaved (one of each per round);
-the medians are reported. It writes analysis/report/bench_cli.json and .md. The machine
+the medians are reported. Python's bytecode cache is on for them, as for a user's
+installed package (``pip install`` writes it; an editable install writes it on first
+import): PYTHONDONTWRITEBYTECODE, which some shells set, is removed from their
+environment, and the warm-up round writes the cache, so no run compiles mjcrash's
+sources (without the cache every run compiles about 60 modules, 0.25 s here). It writes analysis/report/bench_cli.json and .md. The machine
 is shared: compare the rows of one run with each other (the ratios to
 ``import mujoco``), not across runs.
 """
@@ -42,15 +46,20 @@ def commands(out: str) -> dict[str, list[str]]:
     }
 
 
+#: the commands' environment: this one's, with the bytecode cache on (see the docstring)
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def wall(cmd: list[str]) -> float:
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                   env=ENV)
     return time.perf_counter() - t0
 
 
 def import_breakdown(cmd: list[str], top: int = 12) -> list[tuple[str, float]]:
     """(module, cumulative import seconds) of the slowest top-level imports of cmd."""
-    env = dict(os.environ, PYTHONPROFILEIMPORTTIME="1")
+    env = dict(ENV, PYTHONPROFILEIMPORTTIME="1")
     err = subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                          text=True, env=env).stderr
     rows = []
@@ -89,8 +98,8 @@ def main() -> int:
               "rows": rows, "imports_of_run": breakdown}
     REPORT.mkdir(exist_ok=True)
     (REPORT / "bench_cli.json").write_text(json.dumps(report, indent=1) + "\n")
-    lines = [f"Command line, cold interpreter ({report['machine']}, load average "
-             f"{report['load_average']:.1f}; median of {args.repeats}):", "",
+    lines = [f"Command line, cold interpreter, bytecode cached ({report['machine']}, load "
+             f"average {report['load_average']:.1f}; median of {args.repeats}):", "",
              "| command | median | min..max | / import mujoco | target |", "|---|---|---|---|---|"]
     for r in rows:
         target = f"<= {r['target_s']:g} s" if r["target_s"] else ""

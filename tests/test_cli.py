@@ -51,6 +51,16 @@ def test_scenes_lists_and_copies(tmp_path, capsys) -> None:
     assert (tmp_path / "s" / "frontal_56kph.toml").is_file()
 
 
+def test_scene_list_is_the_loaded_scenarios() -> None:
+    """The list reads each scene's [scenario] type and title without building it; they
+    are the loaded scenario's kind and title, for every built-in scene."""
+    from mjcrash import scenes
+
+    for name in scenes.names():
+        sc = scenes.load(name)
+        assert scenes.summary(name) == (sc.kind, sc.title), name
+
+
 @pytest.mark.parametrize("args", [["--help"], ["run", "--help"], ["demo", "--help"],
                                   ["scenes", "--help"]])
 def test_help(args) -> None:

@@ -10,11 +10,11 @@ from pathlib import Path
 def scenes_command(args: argparse.Namespace) -> int:
     from .. import scenes
 
-    rows = [(name, scenes.load(name)) for name in scenes.names()]
-    wide = max(len(name) for name, _ in rows)
-    kinds = max(len(sc.kind) for _, sc in rows)
-    for name, sc in rows:
-        print(f"{name:{wide}s}  {sc.kind:{kinds}s}  {sc.title}")
+    rows = [(name, *scenes.summary(name)) for name in scenes.names()]
+    wide = max(len(name) for name, _, _ in rows)
+    kinds = max(len(kind) for _, kind, _ in rows)
+    for name, kind, title in rows:
+        print(f"{name:{wide}s}  {kind:{kinds}s}  {title}")
     if args.write:
         dest = Path(args.write)
         dest.mkdir(parents=True, exist_ok=True)

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from ..model import Scenario
+if TYPE_CHECKING:  # the model package is imported by load() only: `mjcrash scenes` lists
+    from ..model import Scenario  # the scenes from their [scenario] tables, fast
 
 
 def _folder() -> Path:
@@ -27,6 +29,16 @@ def path(name: str) -> Path:
         hint = f"did you mean {close[0]!r}? " if close else ""
         raise KeyError(f"no built-in scene {name!r}; {hint}known: {', '.join(names())}")
     return p
+
+
+def summary(name: str) -> tuple[str, str]:
+    """(type, title) of a built-in scene from its ``[scenario]`` table, without building
+    the scenario (tests/test_cli.py holds them to the loaded scenarios' kind and
+    title)."""
+    import tomllib
+
+    table = tomllib.loads(path(name).read_text(encoding="utf-8")).get("scenario", {})
+    return str(table.get("type", "")), str(table.get("title", ""))
 
 
 def load(name: str) -> Scenario:
