@@ -12,7 +12,8 @@ the medians are reported. Python's bytecode cache is on for them, as for a user'
 installed package (``pip install`` writes it; an editable install writes it on first
 import): PYTHONDONTWRITEBYTECODE, which some shells set, is removed from their
 environment, and the warm-up round writes the cache, so no run compiles mjcrash's
-sources (without the cache every run compiles about 60 modules, 0.25 s here). It writes analysis/report/bench_cli.json and .md. The machine
+sources (without the cache every run compiles about 60 modules, 0.25 s here). It
+writes analysis/report/bench_cli.json and .md. The machine
 is shared: compare the rows of one run with each other (the ratios to
 ``import mujoco``), not across runs.
 """
