@@ -51,9 +51,9 @@ def add_parsers(sub) -> None:
     f.add_argument("--occupant", action="store_true",
                    help="add the driver on a belt and airbag fitted to the chest channel")
     f.add_argument("--multibody", action="store_true",
-                   help="with --occupant: fit the multibody Hybrid III 50th driver (belt, "
-                        "airbag, knee bolster) to the chest channels instead, written as "
-                        "the occupant scene <out stem>_occupant.toml")
+                   help="with --occupant: fit the multibody Hybrid III driver (the header's "
+                        "dummy; belt, airbag, knee bolster) to the chest channels instead, "
+                        "written as the occupant scene <out stem>_occupant.toml")
     f.add_argument("--budget", type=int, metavar="N",
                    help="most model runs of the --multibody fit (default: its full search, "
                         "425 runs)")

@@ -12,6 +12,9 @@ from ..calibrate.command import FitReport, multibody_lines
 
 __all__ = ["format_fit_report", "progress_printer"]
 
+#: the fitted dummy by its occupant model name (the test header's, test_dummy)
+DUMMY_LABELS = {"hybrid3_50m": "Hybrid III 50th", "hybrid3_05f": "Hybrid III 5th female"}
+
 
 def progress_printer(stream: TextIO) -> Callable[[str], None]:
     """A ``progress`` callback for :func:`~mjcrash.calibrate.command.fit_command` that
@@ -83,7 +86,8 @@ def format_fit_report(report: FitReport) -> str:
     mb = r.multibody
     if mb is not None:
         s, s0 = mb.score, mb.start_score
-        lines.append(f"  multibody {mb.seat} (Hybrid III 50th) fitted to chest X "
+        dummy = DUMMY_LABELS.get(mb.scenario.occupant.name, mb.scenario.occupant.name)
+        lines.append(f"  multibody {mb.seat} ({dummy}) fitted to chest X "
                      f"{mb.chest_channels[0]:03d} and deflection {mb.chest_channels[1]:03d} "
                      f"(CFC 180) in {mb.evaluations} runs:")
         lines += [f"  {line}" for line in multibody_lines(mb)]
