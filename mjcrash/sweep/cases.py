@@ -248,18 +248,21 @@ def run_chunk_warp(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, float]
                    max_worlds: int = WARP_MAX_WORLDS) -> list[dict[str, Any]]:
     """Run 1-D cases on the Warp engine: cases of one structure and step count as the
     worlds of one MJWarp model (at most ``max_worlds`` a model), then reduced as
-    :func:`run_chunk` reduces them, into the same rows (float32 results). A case that
-    fails (its scene, its build, a kind the engine does not run, its reduction) is an
-    error row; the others run."""
+    :func:`run_chunk` reduces them, into the same rows (float32 results). The cases'
+    models are derived from the first of their structure as in :func:`run_chunk`
+    (``engine.CaseBuilder``: equal to fresh builds). A case that fails (its scene, its
+    build, a kind the engine does not run, its reduction) is an error row; the others
+    run."""
     eng = _engine()
     rows: list[dict[str, Any]] = [case_params(values) for values in chunk]
     members: list[tuple[int, Any]] = []
+    builder = eng.CaseBuilder()
     t0 = time.perf_counter()
     for i, values in enumerate(chunk):
         try:
             sc = scenefile.from_dict(apply(scene, values), source="sweep case")
             eng.warp.check_kind(sc.kind)
-            members.append((i, eng.build(sc)))
+            members.append((i, builder(sc)))
         except Exception as exc:
             rows[i].update(status="error", error=_message(exc), wall_time=0.0)
     if members:
