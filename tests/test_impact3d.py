@@ -214,3 +214,18 @@ def test_halving_the_cells_changes_delta_v_and_crush_below_one_percent(name: str
             f"{a.vehicle}: delta-V {a.delta_v_resultant:.4g} vs {b.delta_v_resultant:.4g}"
         assert getattr(b, crush) == pytest.approx(getattr(a, crush), rel=1e-2), \
             f"{a.vehicle}: {crush} {getattr(a, crush):.4g} vs {getattr(b, crush):.4g}"
+
+
+def test_side_pole_crushes_on_the_laws_not_on_the_stops() -> None:
+    """side_pole_32kph crushes the struck side past side_depth into the cabin's stiffer
+    structure, and no cell reaches its hard stop (a stopped cell's soft joint limit
+    took up to 15 % of the energy, more the narrower the cells, when the stop sat at
+    side_depth)."""
+    sc = scenes.load("side_pole_32kph")
+    r = simulate(sc)
+    car = sc.vehicle
+    deepest = max(float(r[f"car/{c.name}/crush"].max()) for c in car.row("left"))
+    assert deepest > car.outline.side_depth, f"deepest {deepest:.3f} m: the cabin not reached"
+    for c in car.row("left"):
+        crush = float(r[f"car/{c.name}/crush"].max())
+        assert crush < c.depth - 1e-3, f"{c.name}: {crush:.3f} m on its stop at {c.depth:.3f} m"

@@ -91,8 +91,20 @@ class Outline:
             needs (ceil(row length / cell_width)).
         front_mass, side_mass, rear_mass: fractions of the vehicle's mass in the front
             row, in each side row and in the rear row (> 0).
-        side_depth: m, how far a side cell can crush before it meets the cabin's hard
-            stop.
+        side_depth: m, how far a side cell crushes on CRASH3's line before it meets the
+            cabin's cross structure (seat cross members, floor, tunnel), beyond which
+            it is ``cabin_factor`` times as stiff.
+        cabin_factor: the side cells' stiffness beyond ``side_depth`` over their CRASH3
+            slope (>= 1; 1: CRASH3's line to the stop). CRASH3's side coefficients come
+            from wide barriers, which stop before the cabin's cross structure; a pole
+            or a deep side impact reaches it. The default 4 is an estimate (no shared
+            test measures it); it keeps the side cells' loading frequency below the
+            front cells', so the timestep is unchanged.
+        side_travel: m, where a side cell meets its hard stop (None: 0.45 times the
+            vehicle's width; more than ``side_depth``, two sides' less than the width).
+            Before, the stop sat at ``side_depth``: a pole that crushed the side that
+            far stopped on the cells' joint limits, whose soft constraint then took up
+            to 15 % of the energy, more the narrower the cells (side_pole_32kph).
         rear_depth: m, depth of the rear crush zone (None: 0.15 x length).
         vehicle_class: the CRASH3 class of the defaults
             (:data:`mjcrash.closedform.crash3.CLASS_STIFFNESS`).
@@ -112,6 +124,8 @@ class Outline:
     side_mass: float = field(default=0.01, metadata=quantity("dimensionless"))
     rear_mass: float = field(default=0.005, metadata=quantity("dimensionless"))
     side_depth: float = field(default=0.5, metadata=quantity("length"))
+    cabin_factor: float = field(default=4.0, metadata=quantity("dimensionless"))
+    side_travel: float | None = field(default=None, metadata=quantity("length"))
     rear_depth: float | None = field(default=None, metadata=quantity("length"))
     vehicle_class: str = field(default="midsize_sedan", metadata=TEXT)
     side_a: float | None = field(default=None, metadata=quantity("stiffness"))
@@ -133,6 +147,15 @@ class Outline:
                 _fail(o, attr, v, "must be < 0.2 (a fraction of the vehicle's mass)")
             object.__setattr__(self, attr, v)
         object.__setattr__(self, "side_depth", _positive(o, "side_depth", self.side_depth))
+        c = _finite(o, "cabin_factor", self.cabin_factor)
+        if c < 1.0:
+            _fail(o, "cabin_factor", c, "must be >= 1 (the cabin is no softer than the door)")
+        object.__setattr__(self, "cabin_factor", c)
+        if self.side_travel is not None:
+            t = _positive(o, "side_travel", self.side_travel)
+            if t <= self.side_depth:
+                _fail(o, "side_travel", t, f"must be more than side_depth = {self.side_depth:g} m")
+            object.__setattr__(self, "side_travel", t)
         for attr in ("rear_depth", "b_pillar"):
             if getattr(self, attr) is not None:
                 object.__setattr__(self, attr, _positive(o, attr, getattr(self, attr)))
@@ -253,15 +276,23 @@ def crash3_residual(crush: float, stiffness: Crash3Stiffness) -> float:
 
 
 def cell_law(name: str, stiffness: Crash3Stiffness, width: float, factor: float,
-             unloading: float) -> CellCrush:
+             unloading: float, knee: float | None = None, knee_factor: float = 1.0
+             ) -> CellCrush:
     """The Crush law of a CRASH3 cell of ``width`` (m) and stiffness ``factor``: loading
     F = factor w B d (the line through the origin, see the module docstring) and
     unloading at ``unloading`` times that slope, holding its set (:class:`CellCrush`).
+    With ``knee`` (m): beyond that crush the slope is ``knee_factor`` times as steep (a
+    side cell meeting the cabin's cross structure, :class:`Outline` ``cabin_factor``).
     Its ends are the cell (front, the partner's side) and the vehicle body (rear)."""
     slope = factor * width * stiffness.b
-    return CellCrush(name=name, front="cell", rear="body",
-                 loading=((0.0, 0.0), (CRASH3_TABLE_END, slope * CRASH3_TABLE_END)),
-                 unloading_stiffness=unloading * slope)
+    if knee is None or knee_factor == 1.0:
+        table = ((0.0, 0.0), (CRASH3_TABLE_END, slope * CRASH3_TABLE_END))
+    else:
+        f_knee = slope * knee
+        table = ((0.0, 0.0), (knee, f_knee),
+                 (knee + CRASH3_TABLE_END, f_knee + knee_factor * slope * CRASH3_TABLE_END))
+    return CellCrush(name=name, front="cell", rear="body", loading=table,
+                     unloading_stiffness=unloading * slope)
 
 
 def _fail(owner: str, name: str, value: object, rule: str) -> None:
@@ -340,6 +371,12 @@ def row_cells(outline: Outline, *, length: float, width: float, cg_front: float,
     if 2.0 * o.side_depth >= width:
         _fail("Outline", "side_depth", o.side_depth,
               f"two sides' travel must be less than the width {width:g} m")
+    travel = o.side_travel if o.side_travel is not None else 0.45 * width
+    if o.side_travel is None and travel <= o.side_depth:
+        travel = o.side_depth  # a narrow vehicle: the stop stays at side_depth
+    if 2.0 * travel >= width:
+        _fail("Outline", "side_travel", travel,
+              f"two sides' travel must be less than the width {width:g} m")
     half_w = 0.5 * width
     cells: list[Cell] = []
     # front: left (+y) to right, J211 y increasing
@@ -392,7 +429,7 @@ def row_cells(outline: Outline, *, length: float, width: float, cg_front: float,
     for row, sign in (("left", 1.0), ("right", -1.0)):
         for k, x in enumerate(xs):
             cells.append(Cell(row=row, index=k, centre=(x, sign * half_w), normal=(0.0, sign),
-                              width=ws[k], depth=o.side_depth, station=x, factor=factors[k],
+                              width=ws[k], depth=travel, station=x, factor=factors[k],
                               share=0.0,
                               mass=o.side_mass * total_mass * ws[k] * factors[k] / weight,
                               carrier=carriers.get((row, zone[k]), "")))

@@ -408,7 +408,10 @@ class Vehicle3D:
             return tuple(out)
         stiffness = (self.outline.rear_stiffness() if cell.row == "rear"
                      else self.outline.side_stiffness())
-        law = cell_law("crush", stiffness, cell.width, cell.factor, self.outline.unloading)
+        side = cell.row != "rear"
+        law = cell_law("crush", stiffness, cell.width, cell.factor, self.outline.unloading,
+                       knee=self.outline.side_depth if side else None,
+                       knee_factor=self.outline.cabin_factor if side else 1.0)
         return (replace(law, front=cell.name, rear=self.body_mass),)
 
     def outline_polygon(self) -> tuple[tuple[float, float], ...]:

@@ -79,6 +79,11 @@ def pair(**kw) -> VehicleImpact3D:
         (lambda: Outline(unloading=5.0), r"Outline\.unloading = 5\.0: must be >= 10"),
         (lambda: Outline(pillar_factor=0.5), r"Outline\.pillar_factor = 0\.5: must be >= 1"),
         (lambda: car(outline=Outline(side_depth=1.0)), r"side_depth = 1\.0: two sides' travel"),
+        (lambda: Outline(cabin_factor=0.5), r"Outline\.cabin_factor = 0\.5: must be >= 1"),
+        (lambda: Outline(side_travel=0.4),
+         r"Outline\.side_travel = 0\.4: must be more than side_depth = 0\.5 m"),
+        (lambda: car(outline=Outline(side_travel=0.95)),
+         r"side_travel = 0\.95: two sides' travel must be less than the width"),
         (
             lambda: car(outline=Outline(rear_depth=3.65)),
             r"outline: Outline\.rear_depth = 3\.65: the crush zones",
@@ -315,8 +320,20 @@ def test_cell_laws() -> None:
     (side,) = v.cell_elements(left)
     s = class_stiffness("midsize_sedan", "side")
     assert (side.front, side.rear) == ("left4", "body")
-    assert side.loading[1][1] / side.loading[1][0] == pytest.approx(left.factor * left.width * s.b)
-    assert side.unloading_stiffness == pytest.approx(200 * left.factor * left.width * s.b)
+    slope = left.factor * left.width * s.b
+    o = v.outline
+    assert side.loading[1] == pytest.approx((o.side_depth, slope * o.side_depth)), \
+        "CRASH3's line up to side_depth"
+    (d1, f1), (d2, f2) = side.loading[1], side.loading[2]
+    assert (f2 - f1) / (d2 - d1) == pytest.approx(o.cabin_factor * slope), \
+        "cabin_factor times as steep beyond it (the cabin's cross structure)"
+    assert left.depth == pytest.approx(0.45 * v.v.width), "the hard stop: 0.45 x the width"
+    assert side.unloading_stiffness == pytest.approx(200 * slope)
+    (rear,) = v.cell_elements(v.row("rear")[0])
+    assert len(rear.loading) == 2, "the rear keeps CRASH3's line"
+    flat = car(outline=Outline(cabin_factor=1.0, side_travel=0.6))
+    (lin,) = flat.cell_elements(flat.row("left")[4])
+    assert len(lin.loading) == 2 and flat.row("left")[4].depth == 0.6
     s2 = scaled_element(StandardSolid(name="h", front="barrier", rear="body", k1=1.0, k2=2.0,
                                       c=3.0), 0.5)
     assert (s2.k1, s2.k2, s2.c) == (0.5, 1.0, 1.5)
