@@ -94,7 +94,8 @@ VEHICLE_RUNS = (BarrierImpact, VehicleImpact, BarrierImpact3D, VehicleImpact3D)
 LATERAL_LIMIT = 1.0
 #: m, the least peak intrusion at the occupant's station that puts a door beside it:
 #: below it the crush is the far side's cells lagging the struck body (their own light
-#: masses: about 5 mm on the right side in side_pole_32kph), not an intrusion
+#: masses: 0.8 mm on the right side in side_pole_32kph, 5 mm when its struck side still
+#: bottomed out on the cells' hard stops), not an intrusion
 DOOR_THRESHOLD = 0.01
 #: the near (outboard) side of each preset seat (left-hand drive)
 SEAT_SIDES = {"driver": "left", "passenger": "right"}

@@ -203,10 +203,11 @@ def test_far_side_frontal_and_1d_get_no_door_and_run_as_without(side_run, obliqu
     assert sorted(a.channels) == sorted(b.channels) and not any("door" in c for c in a.channels)
     for name in a.channels:
         assert np.array_equal(a[name], b[name]), name
-    pole = simulate(scenes.load("side_pole_32kph"))  # its right side lags about 5 mm
+    pole = simulate(scenes.load("side_pole_32kph"))  # its right side lags under 1 mm
     assert door_from_run(pole, side="left") is not None
     assert door_from_run(pole, side="right") is None
-    assert door_from_run(pole, side="right", threshold=0.001) is not None
+    assert door_from_run(pole, side="right", threshold=1e-4) is not None, \
+        "a threshold below the far side's lag puts a door there"
     for run_ in (oblique_run, spring_run):  # frontal 3D, 1-D
         for seat in ("driver", "passenger"):
             sled = occupant_in_vehicle(run_, interior=seat)
