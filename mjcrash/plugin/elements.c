@@ -175,7 +175,11 @@ typedef struct {
   int act;
   int num;
   int pnum;  // friction: the numeric of the normal-force partner; else -1
+  int linear;   // 1: the actuator's transmission is linear in qpos (linear_transmission)
+  int plinear;  // friction: the same of the partner's; else 0
 } Cache;
+
+static int linear_transmission(const mjModel* m, int i);
 
 // actuator of the instance in m, -1 if none
 static int find_actuator(const mjModel* m, int instance) {
@@ -298,6 +302,8 @@ static const mjtNum* instance_params(const mjModel* m, mjData* d, int instance, 
     c->act = a;
     c->num = n;
     c->pnum = pn;
+    c->linear = linear_transmission(m, a);
+    c->plinear = pn >= 0 ? linear_transmission(m, (int)m->numeric_data[m->numeric_adr[n] + 1]) : 0;
   }
   *act = c->act;
   return m->numeric_data + m->numeric_adr[c->num];
@@ -698,9 +704,9 @@ static int linear_transmission(const mjModel* m, int i) {
   return 1;
 }
 
-// tol of law_force for actuator i at rate v (see there)
-static double loading_tolerance(const mjModel* m, int i, double v) {
-  return v > 0.0 && !linear_transmission(m, i) ? m->opt.timestep * v : 0.0;
+// tol of law_force at rate v on a transmission (linear: linear_transmission; see there)
+static double loading_tolerance(const mjModel* m, int linear, double v) {
+  return v > 0.0 && !linear ? m->opt.timestep * v : 0.0;
 }
 
 // transmission length of actuator i after the step for a transmission that is not linear
@@ -755,6 +761,9 @@ static int element_init(const mjModel* m, mjData* d, int instance) {
   c->act = act;
   c->num = num;
   c->pnum = pnum;
+  c->linear = linear_transmission(m, act);
+  c->plinear = pnum >= 0 ? linear_transmission(m, (int)m->numeric_data[m->numeric_adr[num] + 1])
+                         : 0;
   d->plugin_data[instance] = (uintptr_t)c;
   return 0;
 }
@@ -772,6 +781,7 @@ static void element_copy(mjData* dest, const mjModel* m, const mjData* src, int 
   } else if (c) {
     c->m = NULL;  // verified on first use
     c->act = c->num = c->pnum = -1;
+    c->linear = c->plinear = 0;
   }
   dest->plugin_data[instance] = (uintptr_t)c;
 }
@@ -832,15 +842,16 @@ static void element_compute(const mjModel* m, mjData* d, int instance, int capab
     double vn = d->actuator_velocity[pout];
     double fn = law_force(pp, d->actuator_length[pout], vn,
                           d->plugin_state + m->plugin_stateadr[pinst], d->time,
-                          loading_tolerance(m, pa, vn));
+                          loading_tolerance(m, c->plinear, vn));
     double w = p[2] >= 0 ? d->actuator_velocity[m->actuator_outadr[(int)p[2]]] : 0.0;
     d->actuator_force[out] = -friction_force(p, fn, d->actuator_velocity[out], w);
     return;
   }
   const mjtNum* state = d->plugin_state + m->plugin_stateadr[instance];
   double v = d->actuator_velocity[out];
+  const Cache* cache = (const Cache*)d->plugin_data[instance];
   double f = law_force(p, d->actuator_length[out], v, state, d->time,
-                       loading_tolerance(m, i, v));
+                       loading_tolerance(m, cache->linear, v));
   d->actuator_force[out] = (int)p[0] == PULSE ? f : -f;
 }
 
@@ -855,7 +866,8 @@ static void element_advance(const mjModel* m, mjData* d, int instance) {
     return;  // stateless
   }
   double x0 = d->actuator_length[m->actuator_outadr[i]];
-  double x1 = linear_transmission(m, i) ? length_now(m, d, i) : length_first_order(m, d, i, x0);
+  const Cache* cache = (const Cache*)d->plugin_data[instance];
+  double x1 = cache->linear ? length_now(m, d, i) : length_first_order(m, d, i, x0);
   law_advance(p, x0, x1, m->opt.timestep, d->time, d->plugin_state + m->plugin_stateadr[instance]);
 }
 
