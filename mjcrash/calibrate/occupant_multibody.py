@@ -30,8 +30,8 @@ import numpy as np
 from .. import pulse
 from ..io import Channel, TestData
 from ..model import TablePulse
-from ..model.occupant import Occupant, hybrid_iii_5th, hybrid_iii_50th
-from ..model.occupant_sled import OccupantSled, frontal_interior
+from ..model.occupant import Occupant, hybrid_iii_50th
+from ..model.occupant_sled import OCCUPANT_MODELS, OccupantSled, frontal_interior
 from ..model.restraint import Interior
 from ..result import Result
 from .channels import crossmember_channels, is_invalid, occupant_channel
@@ -140,7 +140,6 @@ SEAT_OCCLOC = {"driver": "01", "passenger": "02"}
 #: the occupant model (a key of mjcrash.model.occupant_sled.OCCUPANT_MODELS) of each
 #: Hybrid III size in NHTSA's OCCUPANT.DUMSIZ
 DUMMY_MODELS = {"50": "hybrid_iii_50th", "05": "hybrid_iii_5th"}
-_DUMMY_BUILDERS = {"hybrid_iii_50th": hybrid_iii_50th, "hybrid_iii_5th": hybrid_iii_5th}
 
 
 def test_dummy(test: TestData, seat: Seat) -> str:
@@ -211,7 +210,7 @@ def multibody_sled(test: TestData, p: MultibodyRestraint, seat: Seat = "driver",
     """``occupant`` (default the test's own dummy in ``seat``, :func:`test_dummy`) in
     ``seat`` on the test's cabin pulse (``sled_pulse``, default :func:`cabin_pulse`)
     from its impact speed, restrained by ``p``, run over :data:`WINDOW`."""
-    occ = occupant if occupant is not None else _DUMMY_BUILDERS[test_dummy(test, seat)]()
+    occ = occupant if occupant is not None else OCCUPANT_MODELS[test_dummy(test, seat)]()
     return OccupantSled(occupant=occ, interior=multibody_interior(p, seat, occ),
                         pulse=sled_pulse if sled_pulse is not None else cabin_pulse(test),
                         speed=float(test.vehicle.speed), duration=WINDOW[1],
@@ -536,7 +535,11 @@ def occupant_scene_toml(fit: MultibodyFit, header: Sequence[str] = ()) -> str:
     sc = fit.scenario
     assert isinstance(sc.pulse, TablePulse)
     lines = [f"# {line}".rstrip() for text in header for line in text.splitlines()]
-    model = next(k for k, make in _DUMMY_BUILDERS.items() if make().name == sc.occupant.name)
+    model = next((k for k, make in OCCUPANT_MODELS.items() if make() == sc.occupant), None)
+    if model is None:
+        raise ValueError(f"occupant {sc.occupant.name!r}: the short occupant scene form names a "
+                         f"built-in model ({', '.join(OCCUPANT_MODELS)}); this occupant is none "
+                         "of them as built")
     lines += ["# mjcrash occupant scene (mjcrash fit --occupant --multibody): the multibody",
               f"# {model} on the test's cabin pulse, restraint parameters fitted", "",
               "[scenario]", 'type = "occupant_sled"',

@@ -155,6 +155,17 @@ def test_occupant_scene_reads_back_to_the_fitted_interior(tmp_path, tiny) -> Non
     assert isinstance(sc, OccupantSled)
     assert sc.interior == OM.multibody_interior(tiny.restraint, "driver")
     assert sc.pulse == tiny.scenario.pulse and sc == tiny.scenario
+    # an occupant that is no built-in model cannot be named in the short form
+    from dataclasses import replace
+
+    from mjcrash.model.occupant import with_chest
+
+    odd = replace(tiny, scenario=replace(tiny.scenario,
+                                         occupant=with_chest(hybrid_iii_50th(), stiffness=1e4)))
+    with pytest.raises(ValueError, match=r"occupant 'hybrid3_50m': the short occupant scene "
+                                         r"form names a built-in model"):
+        OM.write_occupant_scene(odd, tmp_path / "odd.toml")
+    assert not (tmp_path / "odd.toml").exists(), "nothing written"
 
 
 def test_cli_refuses_multibody_without_occupant(tmp_path, capsys) -> None:
