@@ -400,6 +400,9 @@ H3_HEAD_AXES: Vec3 = (0.098, 0.0775, 0.11)
 #: the 5th female's length scales against the 50th (same source): trunk, neck and head
 #: by the erect sitting height 31.0 / 34.8 in, limbs by the stature 59.1 / 69.0 in
 H3_5F_TRUNK = 31.0 / 34.8
+#: m, the 50th male's clavicles above the top of its lumbar spine (torso frame); a
+#: smaller Hybrid III's over it is its trunk's length scale
+CLAVICLE_HEIGHT_50TH = 0.27
 H3_5F_LIMB = 59.1 / 69.0
 
 
@@ -478,8 +481,8 @@ def _hybrid_iii(weights_lb: dict[str, float], *, trunk: float, limb: float, head
                 joint(t, name="lumbar_lateral", axis="x", stiffness=600.0, damping=10.0),
                 joint(t, name="lumbar_torsion", axis="z", stiffness=400.0, damping=10.0)),
         sites=(Site(name="chest_accel", pos=T(0.0, 0.0, 0.14)),
-               Site(name="clavicle_l", pos=T(0.07, 0.10, 0.27)),
-               Site(name="clavicle_r", pos=T(0.07, -0.10, 0.27)),
+               Site(name="clavicle_l", pos=T(0.07, 0.10, CLAVICLE_HEIGHT_50TH)),
+               Site(name="clavicle_r", pos=T(0.07, -0.10, CLAVICLE_HEIGHT_50TH)),
                Site(name="rib_l", pos=T(0.13, 0.11, 0.04)),
                Site(name="rib_r", pos=T(0.13, -0.11, 0.04))),
         spheres=(Sphere(name="back_upper", pos=T(-0.05, 0.0, 0.22), radius=0.06 * t),

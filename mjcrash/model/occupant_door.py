@@ -42,7 +42,7 @@ from typing import Literal
 
 import numpy as np
 
-from .occupant import Occupant, segment_frames
+from .occupant import CLAVICLE_HEIGHT_50TH, Occupant, segment_frames
 from .occupant_checks import Vec3, fail, name, number, vec
 from .restraint import ForceDeflection
 
@@ -196,8 +196,6 @@ def hybrid_iii_door_contacts(side: str, *, head: bool = False,
     return tuple(out)
 
 
-#: m, the 50th male's clavicle site above the top of its lumbar spine (torso frame)
-_CLAVICLE_Z_50TH = 0.27
 
 
 def door_contact_scale(occupant: Occupant) -> float:
@@ -208,7 +206,7 @@ def door_contact_scale(occupant: Occupant) -> float:
     if "clavicle_l" not in sites:
         raise ValueError(f"occupant {occupant.name!r}: no torso site 'clavicle_l' to scale "
                          "the Hybrid III door contacts by; give the contacts")
-    return float(sites["clavicle_l"][2]) / _CLAVICLE_Z_50TH
+    return float(sites["clavicle_l"][2]) / CLAVICLE_HEIGHT_50TH
 
 
 def contact_positions(occupant: Occupant, door: Door) -> dict[str, np.ndarray]:
