@@ -506,14 +506,20 @@ def from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Scenario:
             raise _error(source, "pulse", top["pulse"],
                          f"only a sled scenario has a [pulse]; this is {what}")
     else:
-        if "pulse" not in top:
-            raise ValueError(f"{source}: pulse: missing (a sled scenario needs a [pulse] "
-                             f"table with type = one of {', '.join(PULSE_TYPES)})")
-        pt = _table(top["pulse"], source, "pulse", "[pulse]")
-        pcls = _kind(pt, PULSE_TYPES, source, "pulse", "pulse")
-        kw = _read_fields(pcls, pt, source, "pulse", f"a {pt['type']} pulse", extra=("type",))
-        kwargs[pulse_slot] = _construct(pcls, kw, source, "pulse")
+        kwargs[pulse_slot] = _read_pulse(top, source, "a sled scenario")
     return _construct(cls, kwargs, source, "scenario")
+
+
+def _read_pulse(top: Mapping[str, Any], source: str, what: str) -> Any:
+    """The scene's ``[pulse]`` table as a pulse (``what`` names the scenario that needs
+    it, for the error when it is missing)."""
+    if "pulse" not in top:
+        raise ValueError(f"{source}: pulse: missing ({what} needs a [pulse] table with "
+                         f"type = one of {', '.join(PULSE_TYPES)})")
+    pt = _table(top["pulse"], source, "pulse", "[pulse]")
+    pcls = _kind(pt, PULSE_TYPES, source, "pulse", "pulse")
+    kw = _read_fields(pcls, pt, source, "pulse", f"a {pt['type']} pulse", extra=("type",))
+    return _construct(pcls, kw, source, "pulse")
 
 
 def _read_occupant_sled(top: Mapping[str, Any], sc: Mapping[str, Any], source: str
@@ -549,14 +555,8 @@ def _read_occupant_sled(top: Mapping[str, Any], sc: Mapping[str, Any], source: s
         interior = osl.INTERIORS[preset](occupant, **options)
     except ValueError as e:
         raise ValueError(f"{source}: interior: {e}") from e
-    if "pulse" not in top:
-        raise ValueError(f"{source}: pulse: missing (an occupant_sled scene needs a [pulse] "
-                         f"table with type = one of {', '.join(PULSE_TYPES)})")
-    pt = _table(top["pulse"], source, "pulse", "[pulse]")
-    pcls = _kind(pt, PULSE_TYPES, source, "pulse", "pulse")
-    kw = _read_fields(pcls, pt, source, "pulse", f"a {pt['type']} pulse", extra=("type",))
     kwargs.update(occupant=occupant, interior=interior,
-                  pulse=_construct(pcls, kw, source, "pulse"))
+                  pulse=_read_pulse(top, source, "an occupant_sled scene"))
     return _construct(cls, kwargs, source, "scenario")
 
 
