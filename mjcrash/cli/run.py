@@ -260,8 +260,8 @@ def add_parsers(sub) -> None:
     r.add_argument("--isomme", metavar="DIR",
                    help="also export the channels as an ISO-MME (ISO/TS 13499) test folder")
     r.add_argument("--occupant", choices=OCCUPANT_SEATS,
-                   help="then run the multibody occupant (Hybrid III 50th) in this seat on "
-                        "the first vehicle's cabin (one-way coupling) into OUT/occupant/")
+                   help="then run the multibody occupant (--occupant-model) in this seat "
+                        "on the first vehicle's cabin (one-way coupling) into OUT/occupant/")
     r.add_argument("--occupant-model", choices=("hybrid_iii_50th", "hybrid_iii_5th"),
                    help="with --occupant: the dummy (default hybrid_iii_50th; "
                         "hybrid_iii_5th: the 5th female, the NCAP front passenger)")

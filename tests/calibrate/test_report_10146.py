@@ -7,8 +7,6 @@ import importlib.util
 import json
 from pathlib import Path
 
-import pytest
-
 REPORT = Path(__file__).resolve().parents[2] / "analysis" / "report"
 SCRIPT = Path(__file__).resolve().parents[2] / "analysis" / "nhtsa_10146.py"
 
@@ -23,8 +21,8 @@ def _script():
 
 def test_table_is_made_of_the_numbers_file():
     numbers, table = REPORT / "nhtsa_10146.json", REPORT / "nhtsa_10146_table.md"
-    if not numbers.is_file():
-        pytest.skip("run analysis/nhtsa_10146.py first")
+    assert numbers.is_file(), \
+        f"{numbers}: the committed report is missing (python analysis/nhtsa_10146.py)"
     n = json.loads(numbers.read_text(encoding="utf-8"))
     assert _script().readme_table(n) == table.read_text(encoding="utf-8")
     fit = n["calibrated"]
@@ -41,8 +39,8 @@ def test_occupant_report_is_its_numbers_and_backs_the_readme() -> None:
     README's claim (the passenger, the test's own 5th female, predicted within 20 %)
     is what that file measured."""
     numbers = REPORT / "occupant_10146.json"
-    if not numbers.is_file():
-        pytest.skip("run analysis/occupant_10146.py first")
+    assert numbers.is_file(), \
+        f"{numbers}: the committed report is missing (python analysis/occupant_10146.py)"
     n = json.loads(numbers.read_text(encoding="utf-8"))
     report = (REPORT / "occupant_10146.md").read_text(encoding="utf-8")
     for check, ok in n["checks"].items():
