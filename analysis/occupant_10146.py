@@ -304,13 +304,15 @@ def hic_femur_line(n: dict, injury: dict) -> str:
             m = injury[seat].femur.get(f"femur_{side}")
             if t and m is not None:
                 femur.append(m / t)
-    return ("* **HIC and femurs (header values).** " + "; ".join(parts) + ". The head "
-            "meets the airbag's upper part through a law fitted to the chest channels "
-            "only, so its HIC is not calibrated; the femur loads come out at "
-            f"{min(femur):.2f}-{max(femur):.2f} of the test's: this car's knee restraint is "
-            "a knee airbag (header RESTRAINT KNE), the model's a generic bolster law whose "
-            "scale the fit sets from the chest alone, and the lower legs leave the toe pan "
-            "(above), so the legs carry less of the deceleration than the dummy's did.")
+    femur_text = ("no femur loads in the header" if not femur else
+                  f"the femur loads come out at {min(femur):.2f}-{max(femur):.2f} of the "
+                  "test's: this car's knee restraint is a knee airbag (header RESTRAINT "
+                  "KNE), the model's a generic bolster law whose scale the fit sets from "
+                  "the chest alone, and the lower legs leave the toe pan (above), so the "
+                  "legs carry less of the deceleration than the dummy's did")
+    return ("* **HIC and femurs (header values).** " + ("; ".join(parts) or "no HIC in the "
+            "header") + ". The head meets the airbag's upper part through a law fitted to "
+            "the chest channels only, so its HIC is not calibrated; " + femur_text + ".")
 
 
 def header_rows(n: dict, injury: dict) -> list[str]:
