@@ -172,8 +172,15 @@ class _Builder:
         self.lay = layout(sc)
         spec = templates.spec("world.xml")
         spec.modelname = sc.title or sc.kind
-        spec.option.disableflags = int(spec.option.disableflags) & ~int(
-            mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        # contact on; sensors off (a 3D model has none, and MuJoCo otherwise visits
+        # every plugin instance three times a step for sensor work: 5 % of the step);
+        # island discovery off (the cells ride on their vehicle and vehicles in contact
+        # make one island anyway, so splitting buys nothing and its bookkeeping is 5 % of
+        # the step; the solution moves within the solver's tolerance, 5e-11 m in qpos)
+        dsbl = mujoco.mjtDisableBit
+        spec.option.disableflags = (
+            int(spec.option.disableflags) & ~int(dsbl.mjDSBL_CONTACT)
+        ) | int(dsbl.mjDSBL_SENSOR) | int(dsbl.mjDSBL_ISLAND)
         spec.compiler.saveinertial = True
         spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC  # Coulomb's circular cone
         self.spec = spec
