@@ -263,6 +263,11 @@ def model_spec(pl: LumpedPlan) -> mujoco.MjSpec:
     sc = pl.scenario
     spec = templates.spec("world.xml")
     spec.modelname = pl.modelname
+    # a 1-D model has no sensors, and MuJoCo otherwise visits every plugin instance at
+    # each of a step's three sensor stages: 5 % of a 1-D step (the results are the same
+    # bit for bit)
+    spec.option.disableflags = int(spec.option.disableflags) | int(
+        mujoco.mjtDisableBit.mjDSBL_SENSOR)
     world = spec.worldbody
     if isinstance(sc, SledTest):
         world.add_frame().attach_body(templates.spec("sled.xml").body("sled"), "sled/", "")
