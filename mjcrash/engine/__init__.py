@@ -1,8 +1,9 @@
 """The engine: the only layer that imports mujoco (with the plugin loader in it).
 
 scenario -> :func:`build` (typed pending elements wired into an MjSpec, the timestep
-rule; or, for a 1-D case of a structure already built, :class:`Reparameteriser` /
-:func:`rebuild_like`: the built model's values rewritten, no compile) ->
+rule; or, for a case of a structure already built, :class:`CaseBuilder` /
+:func:`rebuild_like`: the built model's values rewritten, no compile: any value of a
+1-D case, :class:`Reparameteriser`; the speeds of a 3D case, :class:`Reparameteriser3D`) ->
 :func:`record_many` (one ``mujoco.batch`` recorder) -> the family's reducer (one energy
 ledger) -> :class:`mjcrash.result.Result`. :mod:`.table` maps each scenario
 type to its family (builder, reducer).
@@ -17,6 +18,7 @@ from ..result import Result
 from . import templates
 from .build_lumped import INTERFACE, BuiltModel
 from .build_planar import CONTACT_IMPEDANCE, TYRE_SLIP, BuiltModel3D, VehicleSlot, build3d
+from .case_builder import CaseBuilder, rebuild_like
 from .ledger import (
     ENERGY_TOLERANCE,
     SimulationError,
@@ -28,7 +30,8 @@ from .plugin import ensure_plugin_loaded, plugin_path
 from .record import MEMORY_BUDGET, RECORD, Steps, record_bytes
 from .record import record_many as _record_many
 from .reduce_planar import Kinematics, vehicle_kinematics
-from .reparam import CaseBuilder, Reparameteriser, rebuild_like
+from .reparam import Reparameteriser
+from .reparam3d import Reparameteriser3D
 from .slots import Built, ElementSlot, MassSlot
 from .spec import KEYFRAME
 from .spec import without_crush_actuators as _bare
@@ -53,6 +56,7 @@ __all__ = [
     "MassSlot",
     "RECORD",
     "Reparameteriser",
+    "Reparameteriser3D",
     "SimulationError",
     "Steps",
     "TYRE_SLIP",

@@ -146,8 +146,19 @@ def _exact_contacts(xml: str, model: mujoco.MjModel) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-def _quat(yaw: float) -> list[float]:
+def yaw_quat(yaw: float) -> list[float]:
+    """The unit quaternion (w, x, y, z) of a rotation by ``yaw`` (rad) about z."""
     return [math.cos(0.5 * yaw), 0.0, 0.0, math.sin(0.5 * yaw)]
+
+
+#: a barrier shape of the layout -> (its MJCF template, the body and geom name in it)
+SHAPE_TEMPLATES = {"wall": ("wall.xml", "wall"), "barrier": ("offset_barrier.xml", "barrier"),
+                   "pole": ("pole.xml", "pole"), "block": ("deformable_barrier.xml", "block")}
+
+
+def shape_body(name: str) -> str:
+    """The body (and geom) name, less the ``barrier/`` prefix, of a layout shape."""
+    return SHAPE_TEMPLATES[name][1]
 
 
 def _loading_stiffness(p: PendingElement) -> tuple[float, float]:
@@ -195,16 +206,13 @@ class _Builder:
             return
         b = sc.barrier
         for name, kind, (cx, cy), yaw, size in self.lay.shapes:
-            template, body = {
-                "wall": ("wall.xml", "wall"), "barrier": ("offset_barrier.xml", "barrier"),
-                "pole": ("pole.xml", "pole"), "block": ("deformable_barrier.xml", "block"),
-            }[name]
+            template, body = SHAPE_TEMPLATES[name]
             src = templates.spec(template)
             self.spec.worldbody.add_frame().attach_body(src.body(body), "barrier/", "")
             bs = self.spec.body(f"barrier/{body}")
             g = self.spec.geom(f"barrier/{body}")
             bs.pos = [cx, cy, 0.0]
-            bs.quat = _quat(yaw)
+            bs.quat = yaw_quat(yaw)
             g.pos = [0.0, 0.0, size[2] if kind == "box" else size[1]]  # on the ground
             g.size = list(size) if kind == "box" else [size[0], size[1], 0.0]
             self.partner_geoms.append(f"barrier/{body}")

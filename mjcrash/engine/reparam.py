@@ -267,36 +267,4 @@ def set_stat(model: mujoco.MjModel, data: mujoco.MjData) -> None:
         stat.meaninertia /= model.nv
 
 
-class CaseBuilder:
-    """Builds the cases of a sweep: the first case of each 1-D structure in full, the
-    others derived from it (:class:`Reparameteriser`); other families in full. Not
-    thread-safe: one per thread."""
-
-    def __init__(self) -> None:
-        self._reps: dict[tuple, Reparameteriser | None] = {}
-
-    def __call__(self, scenario: Scenario) -> Built:
-        """The built model of ``scenario``, equal to ``build(scenario)``."""
-        if family_of(scenario).build is not build_lumped:
-            return family_of(scenario).build(scenario)
-        pl = plan(scenario)
-        key = pl.structure()
-        rep = self._reps.get(key)
-        if rep is not None:
-            return rep.from_plan(pl)
-        built = build_lumped(scenario)
-        if key not in self._reps:
-            self._reps[key] = Reparameteriser.of(built)
-        return built
-
-
-def rebuild_like(template: Built, scenario: Scenario) -> Built:
-    """The built model of ``scenario``, derived from ``template`` by writing the fields
-    that differ where both have one structure, else a full build
-    (:func:`mjcrash.engine.build`). Equal, field by field, to a fresh build. For many
-    cases keep one :class:`Reparameteriser` instead (it saves its index maps)."""
-    rep = Reparameteriser.of(template)
-    return family_of(scenario).build(scenario) if rep is None else rep(scenario)
-
-
-__all__ = ["CaseBuilder", "Reparameteriser", "rebuild_like", "set_stat"]
+__all__ = ["Reparameteriser", "set_stat"]

@@ -15,6 +15,7 @@ flattened metrics (SI, :func:`flatten_metrics`), ``status`` ("ok" / "error"),
 from __future__ import annotations
 
 import logging
+import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -50,13 +51,14 @@ def _engine() -> SimpleNamespace:
         nsteps,
         record_many,
         reduce,
+        run,
         simulate,
         warp,
     )
     from ..metrics import metrics, metrics_many
 
     return SimpleNamespace(build=build, metrics=metrics, metrics_many=metrics_many,
-                           simulate=simulate, nsteps=nsteps,
+                           simulate=simulate, run=run, nsteps=nsteps,
                            record_many=record_many, reduce=reduce, warp=warp,
                            CaseBuilder=CaseBuilder, SimulationError=SimulationError)
 
@@ -108,14 +110,18 @@ def _message(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {exc}"
 
 
-def run_case(scene: Mapping[str, Any], values: Mapping[str, float]) -> dict[str, Any]:
-    """Run one case from its scene dict; never raises: errors go into the row."""
+def run_case(scene: Mapping[str, Any], values: Mapping[str, float],
+             builder: Callable[[Any], Any] | None = None) -> dict[str, Any]:
+    """Run one case from its scene dict; never raises: errors go into the row.
+    builder: scenario -> built model (an ``engine.CaseBuilder``, which derives cases
+    from one already built; None: a full build), equal to ``engine.build``."""
     eng = _engine()
     row: dict[str, Any] = case_params(values)
     t0 = time.perf_counter()
     try:
         sc = scenefile.from_dict(apply(scene, values), source="sweep case")
-        row.update(flatten_metrics(eng.metrics(eng.simulate(sc))))
+        built = (builder or eng.build)(sc)
+        row.update(flatten_metrics(eng.metrics(eng.run(built))))
         row["status"], row["error"] = "ok", ""
     except Exception as exc:  # a failing case is recorded, the sweep goes on
         row["status"], row["error"] = "error", _message(exc)
@@ -187,10 +193,20 @@ def run_chunk(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, float]],
 
 def _run_alone(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, float]],
                alone: list[int], rows: list[dict[str, Any]], nthread: int) -> None:
-    """The cases that run one per Python thread (3D), into ``rows``."""
+    """The cases that run one per Python thread (3D), into ``rows``; each thread builds
+    its cases with its own ``engine.CaseBuilder`` (speed-only variants of a 3D case it
+    has built are derived from it, not compiled)."""
+    eng = _engine()
+    local = threading.local()
+
+    def one(values: Mapping[str, float]) -> dict[str, Any]:
+        if not hasattr(local, "builder"):
+            local.builder = eng.CaseBuilder()
+        return run_case(scene, values, builder=local.builder)
+
     pool = ThreadPoolExecutor(max_workers=max(1, nthread))
     try:
-        futures = [pool.submit(run_case, scene, chunk[j]) for j in alone]
+        futures = [pool.submit(one, chunk[j]) for j in alone]
         for i, fut in zip(alone, futures, strict=True):
             rows[i] = fut.result()
     finally:  # on Ctrl-C: drop the cases not started, wait only for the running ones

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from mjcrash import scenes
-from mjcrash.engine import build, run
-from mjcrash.engine.reparam import Reparameteriser, rebuild_like
+from mjcrash.engine import build, rebuild_like, run
+from mjcrash.engine.reparam import Reparameteriser
 from mjcrash.io import scenefile
 from mjcrash.sweep.spec import apply
 

@@ -106,6 +106,27 @@ def test_run_chunk_rows_equal_run_case_rows(base) -> None:
     assert rows[5]["status"] == "error" and "scale must be > 0" in rows[5]["error"]
 
 
+def test_3d_speed_sweep_rows_equal_run_case_rows() -> None:
+    # 3D cases run one per thread, each thread deriving its speed-only variants from the
+    # first case it built (engine.CaseBuilder); the reference builds every case afresh
+    from mjcrash.sweep.cases import run_case, run_chunk
+
+    scene = scenefile.to_dict(scenes.load("wall_3d_56kph"))
+    scene["scenario"]["duration"] = 0.04
+    cases = [{"speed": s * KPH} for s in (40.0, 47.0, 52.0, 61.0)]
+    cases.append({"speed": 50 * KPH, "contact_friction": 0.2})  # built in full
+    rows = run_chunk(scene, cases, 2)
+    for case, row in zip(cases, rows, strict=True):
+        alone = run_case(scene, case)
+        assert row["status"] == "ok", (case, row["error"])
+        assert row.keys() == alone.keys(), case
+        for k, v in alone.items():
+            if k == "wall_time":
+                continue
+            assert row[k] == v or (isinstance(v, float) and np.isnan(v) and np.isnan(row[k])), \
+                f"case {case}: {k} = {row[k]!r} from run_chunk, {v!r} from run_case"
+
+
 def test_scale_multiplies_the_loading_forces(base) -> None:
     d = sweep.apply(scenefile.to_dict(base), {"front_rails.scale": 2.0})
     rails = next(e for e in d["vehicle"][0]["element"] if e["name"] == "front_rails")

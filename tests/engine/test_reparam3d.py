@@ -1,0 +1,111 @@
+"""Speed-only variants of 3D models (mjcrash.engine.reparam3d) against fresh builds.
+
+The reference is an independent build of each case. Every numeric attribute of the
+MjModel must be bit for bit equal, and so must the built model's slots, its MJCF, its
+MJB and the Result of a run; a case that differs in anything but its speeds is built in
+full.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from mjcrash import scenes
+from mjcrash.engine import CaseBuilder, Reparameteriser3D, build, rebuild_like, run
+from mjcrash.io import scenefile
+from mjcrash.sweep.spec import apply
+
+from .test_reparam import differing_fields, same
+
+#: scene -> its speed fields and (low, high) m/s of the random cases: a rigid wall (its
+#: length follows the speed), an offset barrier, a pole, a deformable barrier face, car
+#: to car (both speeds)
+SPEEDS: dict[str, dict[str, tuple[float, float]]] = {
+    "wall_3d_56kph": {"speed": (10.0, 20.0)},
+    "oblique_wall_50kph": {"speed": (10.0, 16.0)},
+    "small_overlap_64kph": {"speed": (14.0, 19.0)},
+    "pole_32kph": {"speed": (7.0, 11.0)},
+    "odb_r94_56kph": {"speed": (13.0, 17.0)},
+    "car_to_car_offset_50kph": {"speed_a": (10.0, 16.0), "speed_b": (0.0, 16.0)},
+}
+
+
+def scenario(name: str, values: dict[str, float]):
+    return scenefile.from_dict(apply(scenefile.to_dict(scenes.load(name)), values),
+                               source="test case")
+
+
+def cases(name: str, n: int, seed: int) -> list[dict[str, float]]:
+    rng = np.random.default_rng(seed)
+    return [{k: float(rng.uniform(lo, hi)) for k, (lo, hi) in SPEEDS[name].items()}
+            for _ in range(n)]
+
+
+@pytest.mark.parametrize("name", sorted(SPEEDS))
+def test_speed_variant_equals_a_fresh_build(name: str) -> None:
+    template = build(scenes.load(name))
+    rep = Reparameteriser3D.of(template)
+    assert rep is not None
+    for values in cases(name, 2, seed=len(name)):
+        sc = scenario(name, values)
+        assert rep.matches(sc), f"{name} {values}: a speed-only case does not match"
+        fresh, derived = build(sc), rep(sc)
+        assert derived.model is not template.model
+        assert differing_fields(fresh.model, derived.model) == [], (name, values)
+        assert differing_fields(fresh.model, derived.spec.compile()) == [], \
+            f"{name} {values}: the derived spec compiles to another model"
+        assert derived.to_xml() == fresh.to_xml(), f"{name} {values}: the MJCF differs"
+        assert derived.to_mjb() == fresh.to_mjb(), f"{name} {values}: the MJB differs"
+        for f in dataclasses.fields(fresh):
+            if f.name in ("spec", "model"):
+                continue
+            assert same(getattr(fresh, f.name), getattr(derived, f.name)), \
+                f"{name} {values}: BuiltModel3D.{f.name} differs"
+    assert differing_fields(template.model, build(scenes.load(name)).model) == [], \
+        f"{name}: deriving cases changed the template's model"
+
+
+def test_results_of_a_derived_3d_model_are_those_of_a_fresh_build() -> None:
+    name = "wall_3d_56kph"
+    template = build(scenes.load(name))
+    sc = scenario(name, {"speed": 13.0})
+    fresh, derived = run(build(sc)), run(rebuild_like(template, sc))
+    assert fresh.channels.keys() == derived.channels.keys()
+    for key, x in fresh.channels.items():
+        assert np.array_equal(x, derived.channels[key]), f"{name}: channel {key}"
+    for attr in ("timestep", "energy_error", "omega_max"):
+        assert getattr(fresh, attr) == getattr(derived, attr), f"{name}: Result.{attr}"
+
+
+@pytest.mark.parametrize("values", [
+    {"contact_friction": 0.1}, {"ground_friction": 0.3}, {"duration": 0.12},
+    {"car.cabin.mass": 1300.0}, {"front_structure.scale": 1.1},
+])
+def test_a_case_that_differs_in_more_than_speed_is_built_in_full(values) -> None:
+    name = "small_overlap_64kph"
+    template = build(scenes.load(name))
+    rep = Reparameteriser3D.of(template)
+    sc = scenario(name, {"speed": 15.0, **values})
+    assert not rep.matches(sc), f"{values}: matched as a speed-only variant"
+    derived = rebuild_like(template, sc)
+    assert differing_fields(build(sc).model, derived.model) == [], values
+
+
+def test_case_builder_derives_3d_speed_variants_and_builds_others() -> None:
+    builder = CaseBuilder()
+    name = "pole_32kph"
+    first = builder(scenario(name, {"speed": 8.0}))
+    second = builder(scenario(name, {"speed": 9.5}))
+    other = builder(scenario(name, {"speed": 9.5, "contact_friction": 0.5}))
+    assert second.model is not first.model
+    assert float(second.model.key_qvel[0][second.vehicles[0].dof_x]) == 9.5
+    assert differing_fields(build(scenario(name, {"speed": 9.5})).model, second.model) == []
+    assert differing_fields(build(scenario(name, {"speed": 9.5, "contact_friction": 0.5})
+                                  ).model, other.model) == []
+
+
+def test_no_3d_reparameteriser_for_a_1d_model() -> None:
+    assert Reparameteriser3D.of(build(scenes.load("frontal_56kph"))) is None
