@@ -1,15 +1,15 @@
 """Convergence in the cell width: every built-in 3D scene at the default cell width
-(100 mm) and at half of it, side by side.
+(100 mm), at half of it and at a quarter, side by side.
 
-Run it from the repository root (a few minutes on a 2-core box)::
+Run it from the repository root (several minutes on a 2-core box)::
 
     python analysis/cell_convergence.py
 
-For each vehicle: the resultant delta-V, the deepest cell crush (the largest dent of any
-cell) and the dynamic crush (the 1-D metric: how far the reference mass moves into the
-crush zone), and their changes when the cells are halved. Writes
-``analysis/report/cell_convergence.md``. tests/test_impact3d.py holds the scenes with
-flat partners to 1 %.
+For each vehicle: the resultant delta-V and the deepest cell crush (the largest dent of
+any cell), and their changes from the default when the cells are halved (the issue's
+criterion: below 1 %) and quartered (an estimate of the default's discretisation error
+against a finer outline). Writes ``analysis/report/cell_convergence.md``.
+tests/test_impact3d.py holds the scenes with flat partners to 1 %.
 """
 
 from __future__ import annotations
@@ -27,14 +27,18 @@ from mjcrash.engine import simulate  # noqa: E402
 from mjcrash.metrics import metrics  # noqa: E402
 from mjcrash.model import SCENARIO_TYPES_3D  # noqa: E402
 
+#: the cell widths run, as fractions of each scene's own
+FRACTIONS = (1.0, 0.5, 0.25)
 
-def halved(sc):
-    """The scene with every vehicle's cells half as wide."""
-    def half(v):
-        return replace(v, outline=replace(v.outline, cell_width=0.5 * v.outline.cell_width))
+
+def scaled(sc, fraction: float):
+    """The scene with every vehicle's cells ``fraction`` as wide."""
+    def narrow(v):
+        return replace(v, outline=replace(v.outline,
+                                          cell_width=fraction * v.outline.cell_width))
     if hasattr(sc, "vehicle_a"):
-        return replace(sc, vehicle_a=half(sc.vehicle_a), vehicle_b=half(sc.vehicle_b))
-    return replace(sc, vehicle=half(sc.vehicle))
+        return replace(sc, vehicle_a=narrow(sc.vehicle_a), vehicle_b=narrow(sc.vehicle_b))
+    return replace(sc, vehicle=narrow(sc.vehicle))
 
 
 def change(a: float, b: float) -> str:
@@ -44,22 +48,25 @@ def change(a: float, b: float) -> str:
 def main() -> int:
     lines = ["# Convergence in the cell width", "",
              "Written by `python analysis/cell_convergence.py` (see its docstring): each "
-             "built-in 3D scene at 100 mm cells and at 50 mm.", "",
-             "| scene | vehicle | delta-V m/s | at 50 mm | change | deepest cell mm | at 50 mm "
-             "| change | dynamic crush mm | at 50 mm | change |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "built-in 3D scene at its cell width (100 mm in every built-in scene), at half "
+             "of it and at a quarter; the changes are from the default.", "",
+             "| scene | vehicle | delta-V m/s at 100 / 50 / 25 mm | change at 50 | "
+             "change at 25 | deepest cell mm at 100 / 50 / 25 mm | change at 50 | "
+             "change at 25 |",
+             "|---|---|---|---|---|---|---|---|"]
     for name in scenes.names():
         sc = scenes.load(name)
         if sc.kind not in SCENARIO_TYPES_3D:
             continue
-        coarse, fine = metrics(simulate(sc)), metrics(simulate(halved(sc)))
-        for a, b in zip(coarse.vehicles, fine.vehicles, strict=False):
+        runs = [metrics(simulate(scaled(sc, f))) for f in FRACTIONS]
+        for vs in zip(*(r.vehicles for r in runs), strict=True):
+            dv = [v.delta_v_resultant for v in vs]
+            deep = [v.max_cell_crush for v in vs]
             lines.append(
-                f"| {name} | {a.vehicle} | {a.delta_v_resultant:.3f} | {b.delta_v_resultant:.3f} | "
-                f"{change(a.delta_v_resultant, b.delta_v_resultant)} | "
-                f"{1e3 * a.max_cell_crush:.0f} | {1e3 * b.max_cell_crush:.0f} | "
-                f"{change(a.max_cell_crush, b.max_cell_crush)} | {1e3 * a.dynamic_crush:.0f} | "
-                f"{1e3 * b.dynamic_crush:.0f} | {change(a.dynamic_crush, b.dynamic_crush)} |")
+                f"| {name} | {vs[0].vehicle} | {' / '.join(f'{x:.3f}' for x in dv)} | "
+                f"{change(dv[0], dv[1])} | {change(dv[0], dv[2])} | "
+                f"{' / '.join(f'{1e3 * x:.0f}' for x in deep)} | "
+                f"{change(deep[0], deep[1])} | {change(deep[0], deep[2])} |")
             sys.stdout.write(lines[-1] + "\n")
     out = Path(__file__).resolve().parent / "report" / "cell_convergence.md"
     out.parent.mkdir(parents=True, exist_ok=True)
