@@ -7,18 +7,18 @@ planar joints, riders, outline cells, tyres, laws). Stateful laws are
 face strips ``barrier/face<j>`` slide along +x into the block, each on its share of the
 face law.
 
-Contact: by contype/conaffinity, no explicit pairs. The first vehicle's cells are
-contype 1 / conaffinity 2, the second vehicle's (or the barrier's shapes and face
-strips) contype 2 / conaffinity 1, so a body meets only the other side's geoms, never
-its own; the ground and the riders' boxes collide with nothing. Every colliding geom
-carries the contact friction (condim 3 with MuJoCo's elliptic cone, Coulomb's
-circle; condim 1 when frictionless), so a glancing impact slides or sticks as
-Coulomb's law in the contact says. MuJoCo contact is a near-rigid
-barrier here, not a crush spring: solref = (tau, 1) is mass-scaled (critically damped,
-time constant tau), solimp = (0.995, 0.995, 0.001), so a cell's penetration under a
-force F is about 0.005 tau^2 F / m_cell (a fraction of a millimetre); the crush law is
-in the cell behind. The cells' hard stops and the face strips' limits use the same
-solref and solimp.
+Contact: by contype/conaffinity, no explicit pairs. The first vehicle's cells (and front
+wheel lumps, :mod:`mjcrash.model.wheel`) are contype 1 / conaffinity 2, the second
+vehicle's (or the barrier's shapes and face strips) contype 2 / conaffinity 1, so a body
+meets only the other side's geoms, never its own; the ground and the riders' boxes
+collide with nothing. Every colliding geom carries the contact friction (condim 3 with
+MuJoCo's elliptic cone, Coulomb's circle; condim 1 when frictionless), so a glancing
+impact slides or sticks as Coulomb's law in the contact says. MuJoCo contact is a
+near-rigid barrier here, not a crush spring: solref = (tau, 1) is mass-scaled
+(critically damped, time constant tau), solimp = (0.995, 0.995, 0.001), so a cell's
+penetration under a force F is about 0.005 tau^2 F / m_cell (a fraction of a
+millimetre); the crush law is in the cell behind. The cells' hard stops and the face
+strips' limits use the same solref and solimp.
 
 Timestep (the engine's rule h * omega_max <= 0.1, :mod:`mjcrash.engine.timestep`):
 omega_max is the larger of (a) the highest natural frequency of the model with every
@@ -63,7 +63,7 @@ from .spec import (
     wire,
 )
 from .timestep import H_RATE_EXPLICIT_PLANAR, choose_timestep, largest_eigenvalues
-from .vehicle3d import TYRE_SLIP, CellSlot, VehicleParts, add_vehicle
+from .vehicle3d import TYRE_SLIP, CellSlot, VehicleParts, WheelSlot, add_vehicle
 
 __all__ = ["BuiltModel3D", "CONTACT_IMPEDANCE", "CellSlot", "TYRE_SLIP", "UNLOADING_MARGIN",
            "VehicleSlot", "build3d"]
@@ -96,6 +96,7 @@ class VehicleSlot:
     riders: tuple[RiderSlot, ...]
     cells: tuple[CellSlot, ...]
     tyres: tuple[TyreSlot, ...]
+    wheels: tuple[WheelSlot, ...] = ()  # the front wheel lumps (none without a Wheel)
 
     @property
     def dofs(self) -> tuple[int, int, int]:
@@ -235,7 +236,8 @@ class _Builder:
         """Contact parameters on every colliding geom, and the hard stops' softness."""
         solref = [tau, CONTACT_DAMPRATIO]
         solimp = [CONTACT_IMPEDANCE, CONTACT_IMPEDANCE, 0.001, 0.5, 2.0]
-        geoms = [c["joint"] for v in self.vehicles for c in v.cells] + self.partner_geoms
+        geoms = [c["joint"] for v in self.vehicles for c in v.cells + v.wheels] + \
+            self.partner_geoms
         for gname in geoms:
             g = self.spec.geom(gname)
             if gname.startswith("barrier/"):
@@ -247,7 +249,7 @@ class _Builder:
             g.solmix = 1.0
             g.margin = 0.0
             g.gap = 0.0
-        stops = [c["joint"] for v in self.vehicles for c in v.cells]
+        stops = [c["joint"] for v in self.vehicles for c in v.cells + v.wheels]
         stops += [f["joint"] for f in self.faces]
         for name in stops:
             j = self.spec.joint(name)
@@ -364,12 +366,16 @@ def _slots(b: _Builder, sc: Scenario, model: mujoco.MjModel, h: float, omega_max
                                limit_long=t["limit_long"], limit_lat=t["limit_lat"],
                                act_long=aid(t["act_long"]), act_lat=aid(t["act_lat"]))
                       for t in v.tyres)
+        wheels = tuple(WheelSlot(wheel=w["wheel"], body=int(model.jnt_bodyid[jid(w["joint"])]),
+                                 dof=dof(w["joint"]), geom=gid(w["joint"]), anchor=w["anchor"],
+                                 axis=w["axis"], mass=w["mass"], izz=w["izz"])
+                       for w in v.wheels)
         vehicles.append(VehicleSlot(
             name=n, vehicle=v.vehicle, body=int(model.jnt_bodyid[jid(f"{n}/x")]),
             dof_x=dof(f"{n}/x"), dof_y=dof(f"{n}/y"), dof_yaw=dof(f"{n}/yaw"),
             x0=pose.x, y0=pose.y, heading0=pose.heading, vx0=pose.vx, vy0=pose.vy,
             body_mass=v.body_mass, body_com=v.body_com, body_izz=v.body_izz,
-            riders=riders, cells=cells, tyres=tyres))
+            riders=riders, cells=cells, tyres=tyres, wheels=wheels))
     faces = tuple(FaceSlot(index=f["index"], mass=f["mass"],
                            body=int(model.jnt_bodyid[jid(f["joint"])]), dof=dof(f["joint"]),
                            y=f["y"], geom=gid(f["joint"]))

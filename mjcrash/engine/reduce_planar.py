@@ -34,6 +34,10 @@ Channels (SI, rad) added to the 1-D ones:
   and rear rows, summed) and the sums of the front elements' copies
   ``<veh>/<element>/force|absorbed|elastic`` (deflection: share-weighted mean), so the
   1-D metrics apply; bumper beams ``<veh>/beam<j>/...`` (between front cells j, j+1).
+* Front wheel lumps (:mod:`mjcrash.model.wheel`; ``wheel0`` left, ``wheel1`` right, only
+  with an enabled wheel): ``<veh>/wheel<j>/travel`` (m, its rearward displacement
+  relative to the body, >= 0) and ``/travel_rate`` (m/s); its law
+  ``<veh>/wheel<j>/stop/deflection|force|absorbed|elastic``, in the ledger like every law.
 * ``<veh>/contact/f_x``, ``/f_y`` (N), ``/m_z`` (N m about the centre of mass) and
   ``/force`` (N, magnitude): the contact on the vehicle, J211 axes; likewise
   ``<veh>/tyres/f_x|f_y|m_z``.
@@ -113,16 +117,21 @@ class Kinematics:
 
 
 def vehicle_kinematics(vs: VehicleSlot, qpos: np.ndarray, qvel: np.ndarray) -> Kinematics:
-    """Kinematics of a vehicle's bodies (root, riders, cells) from joint positions and
-    velocities [n, nv] (planar rigid-body kinematics, the model's tree)."""
+    """Kinematics of a vehicle's bodies (root, riders, cells, wheels) from joint
+    positions and velocities [n, nv] (planar rigid-body kinematics, the model's tree)."""
+    ws = vs.wheels
     anchors = [vs.body_com] + [(r.station, 0.0) for r in vs.riders] + \
-        [c.anchor for c in vs.cells]
-    axes = [(0.0, 0.0)] + [(1.0, 0.0)] * len(vs.riders) + [c.axis for c in vs.cells]
-    carried = [(0.0, 0.0)] * (1 + len(vs.riders)) + [c.carrier_axis for c in vs.cells]
-    dofs = [-1] + [r.dof for r in vs.riders] + [c.dof for c in vs.cells]
-    carriers = [-1] * (1 + len(vs.riders)) + [c.carrier_dof for c in vs.cells]
-    mass = np.array([vs.body_mass] + [r.mass for r in vs.riders] + [c.mass for c in vs.cells])
-    izz = np.array([vs.body_izz] + [r.izz for r in vs.riders] + [c.izz for c in vs.cells])
+        [c.anchor for c in vs.cells] + [w.anchor for w in ws]
+    axes = [(0.0, 0.0)] + [(1.0, 0.0)] * len(vs.riders) + [c.axis for c in vs.cells] + \
+        [w.axis for w in ws]
+    carried = [(0.0, 0.0)] * (1 + len(vs.riders)) + [c.carrier_axis for c in vs.cells] + \
+        [(0.0, 0.0)] * len(ws)
+    dofs = [-1] + [r.dof for r in vs.riders] + [c.dof for c in vs.cells] + [w.dof for w in ws]
+    carriers = [-1] * (1 + len(vs.riders)) + [c.carrier_dof for c in vs.cells] + [-1] * len(ws)
+    mass = np.array([vs.body_mass] + [r.mass for r in vs.riders] + [c.mass for c in vs.cells] +
+                    [w.mass for w in ws])
+    izz = np.array([vs.body_izz] + [r.izz for r in vs.riders] + [c.izz for c in vs.cells] +
+                   [w.izz for w in ws])
     n = len(qpos)
 
     def coords(which: list[int]) -> tuple[np.ndarray, np.ndarray]:
@@ -162,15 +171,21 @@ def vehicle_totals(vs: VehicleSlot, qpos: np.ndarray, qvel: np.ndarray
     sums over the parts taken in the body frame before any rotation (a part at
     r = anchor + s a + t c moving at u = s' a + t' c in the body frame, the root at x0,
     v0 turning at w)."""
-    cells = vs.cells
-    mass = np.array([vs.body_mass] + [r.mass for r in vs.riders] + [c.mass for c in cells])
-    izz = float(vs.body_izz + sum(r.izz for r in vs.riders) + sum(c.izz for c in cells))
+    cells, ws = vs.cells, vs.wheels  # a wheel is a part on a slide with no carrier
+    mass = np.array([vs.body_mass] + [r.mass for r in vs.riders] + [c.mass for c in cells] +
+                    [w.mass for w in ws])
+    izz = float(vs.body_izz + sum(r.izz for r in vs.riders) + sum(c.izz for c in cells) +
+                sum(w.izz for w in ws))
     anchor = np.array([vs.body_com] + [(r.station, 0.0) for r in vs.riders] +
-                      [c.anchor for c in cells])
-    a = np.array([(0.0, 0.0)] + [(1.0, 0.0)] * len(vs.riders) + [c.axis for c in cells])
-    c = np.array([(0.0, 0.0)] * (1 + len(vs.riders)) + [c.carrier_axis for c in cells])
-    dofs = np.array([-1] + [r.dof for r in vs.riders] + [x.dof for x in cells])
-    carriers = np.array([-1] * (1 + len(vs.riders)) + [x.carrier_dof for x in cells])
+                      [c.anchor for c in cells] + [w.anchor for w in ws])
+    a = np.array([(0.0, 0.0)] + [(1.0, 0.0)] * len(vs.riders) + [c.axis for c in cells] +
+                 [w.axis for w in ws])
+    c = np.array([(0.0, 0.0)] * (1 + len(vs.riders)) + [c.carrier_axis for c in cells] +
+                 [(0.0, 0.0)] * len(ws))
+    dofs = np.array([-1] + [r.dof for r in vs.riders] + [x.dof for x in cells] +
+                    [w.dof for w in ws])
+    carriers = np.array([-1] * (1 + len(vs.riders)) + [x.carrier_dof for x in cells] +
+                        [-1] * len(ws))
 
     def coords(which: np.ndarray, q: np.ndarray) -> np.ndarray:
         out = np.zeros((len(q), len(which)))
@@ -364,6 +379,10 @@ def _vehicle_channels(ch: dict[str, np.ndarray], vs: VehicleSlot, steps: Steps,
         deepest = np.argmax(crush, axis=1)
         ch[f"{n}/{row}/intrusion"] = crush[k, deepest]
         ch[f"{n}/{row}/intrusion_velocity"] = rate[k, deepest]
+    # front wheel lumps: their rearward travel relative to the body and its rate
+    for w in vs.wheels:
+        ch[f"{n}/{w.wheel.name}/travel"] = qpos[sample, w.dof]
+        ch[f"{n}/{w.wheel.name}/travel_rate"] = vbar[sample, w.dof]
     # contact on the vehicle: the constraint forces on its planar dofs
     fc = steps.qfrc_constraint
     cfx, cfy = _to_vehicle(psi, fc[:, vs.dof_x], fc[:, vs.dof_y])

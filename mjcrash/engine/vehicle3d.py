@@ -16,7 +16,12 @@ Bodies and joints (names prefixed ``<veh>/``):
   hard stop), carrying a capsule that lies along the row just inside the outline, so
   the capsule's surface is the (dented) outline; neighbouring capsules meet with
   rounded ends, so a partner sliding along the outline rides over a step instead of
-  catching on a square edge.
+  catching on a square edge;
+* ``wheel<j>`` (``wheel0`` left, ``wheel1`` right; only with an enabled
+  :class:`~mjcrash.model.wheel.Wheel`): each front wheel lump, a child of the root at
+  the front axle on a slide along the body's -x (qpos = its rearward travel, range
+  [0, travel]), carrying a capsule along x (the tyre in plan view: its diameter long,
+  its width across) in the cells' plane, colliding as the cells do.
 
 A cell crushes along its row's normal only (one dof): an oblique contact crushes it by
 its normal component and the cell carries the rest rigidly into the body, like the
@@ -28,7 +33,7 @@ Laws (fixed tendons, deflection = coef . qpos): front cells carry their shares o
 vehicle's front elements (``<veh>/<row><j>/<element>``, the end that was ``barrier`` the
 cell), side and rear cells their CRASH3 law (``<veh>/<row><j>/structure``), riders the
 vehicle's other elements as in 1-D, neighbouring front cells the bumper beam
-(``<veh>/beam<j>``).
+(``<veh>/beam<j>``), wheels their stop (``<veh>/wheel<j>/stop``).
 
 Tyres (chosen: a planar friction law, not ground contact under gravity; gravity stays
 off): each of the four tyres is a site on the body at its axle and track position and
@@ -49,9 +54,10 @@ import numpy as np
 from ..model import CELL_Z, AnyElement, Belt, Vehicle3D
 from ..model.layout import VehiclePose
 from ..model.outline import CAPSULE_RADIUS, Cell
+from ..model.wheel import WheelLump
 from .spec import PendingElement, block_size, box_inertia
 
-__all__ = ["CellSlot", "TYRE_SLIP", "VehicleParts", "add_vehicle", "cell_joint"]
+__all__ = ["CellSlot", "TYRE_SLIP", "VehicleParts", "WheelSlot", "add_vehicle", "cell_joint"]
 
 #: m/s, sliding speed below which the tyre friction force is proportional to it
 TYRE_SLIP = 0.1
@@ -82,6 +88,25 @@ class CellSlot:
     carrier_axis: tuple[float, float] = (0.0, 0.0)
 
 
+@dataclass(frozen=True, kw_only=True)
+class WheelSlot:
+    """A front wheel lump in the compiled model.
+
+    wheel: its description. body, dof, geom: model indices. anchor: (x, y) m, its body's
+    origin at rest in the vehicle frame (the wheel's centre). axis: (-1, 0), its slide
+    (rearward) in the vehicle frame. mass: kg; izz: kg m^2 about its own centre.
+    """
+
+    wheel: WheelLump
+    body: int
+    dof: int
+    geom: int
+    anchor: tuple[float, float]
+    axis: tuple[float, float]
+    mass: float
+    izz: float
+
+
 @dataclass(kw_only=True)
 class VehicleParts:
     """What :func:`add_vehicle` put into the spec (names and numbers, before compiling)."""
@@ -95,6 +120,7 @@ class VehicleParts:
     riders: list[dict]
     cells: list[dict]
     tyres: list[dict]
+    wheels: list[dict]
 
 
 def cell_joint(vehicle: str, cell: Cell) -> str:
@@ -190,6 +216,21 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
         izz_parts += inertia[2] + cell.mass * (anchor[0] ** 2 + anchor[1] ** 2)
     order = {c.name: i for i, c in enumerate(veh.cells)}
     cells.sort(key=lambda c: order[c["cell"].name])
+    wheels = []
+    for w in veh.wheels:
+        jname = f"{name}/{w.name}"
+        body = root.add_body(name=jname, pos=[w.centre[0], w.centre[1], CELL_Z])
+        inertia = _rigid_body(body, w.mass, (2.0 * w.radius, w.width, 2.0 * w.radius))
+        body.add_joint(name=jname, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[-1.0, 0.0, 0.0],
+                       range=[0.0, w.travel])
+        r, half = 0.5 * w.width, w.radius - 0.5 * w.width
+        body.add_geom(name=jname, type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0.0, 0.0],
+                      fromto=[-half, 0.0, 0.0, half, 0.0, 0.0], material="rigid", group=0,
+                      contype=group, conaffinity=other)
+        wheels.append(dict(wheel=w, joint=jname, anchor=w.centre, axis=(-1.0, 0.0),
+                           mass=w.mass, izz=inertia[2]))
+        moment += w.mass * np.array(w.centre)
+        izz_parts += inertia[2] + w.mass * (w.centre[0] ** 2 + w.centre[1] ** 2)
     # the root body's own mass, centre and yaw inertia: the composite centre of mass at
     # the origin, the composite yaw inertia the vehicle's
     mb = veh.body_share
@@ -209,7 +250,7 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
     _laws(veh, pending)
     return VehicleParts(name=name, vehicle=veh, pose=pose, body_mass=mb,
                         body_com=(float(com[0]), float(com[1])), body_izz=izz,
-                        riders=riders, cells=cells, tyres=tyres)
+                        riders=riders, cells=cells, tyres=tyres, wheels=wheels)
 
 
 def _tyres(spec: mujoco.MjSpec, root: mujoco.MjsBody, veh: Vehicle3D, mu: float) -> list[dict]:
@@ -244,7 +285,8 @@ def _laws(veh: Vehicle3D, pending: list[PendingElement]) -> None:
     """The pending laws of a vehicle: rider elements, cell laws, bumper beams."""
     name = veh.name
     body_mass = veh.body_mass
-    cell_names = {c.name for c in veh.cells}
+    # the ends whose coordinate is an inward (rearward) displacement
+    cell_names = {c.name for c in veh.cells} | {w.name for w in veh.wheels}
 
     def coefs_of(e: AnyElement) -> dict[str, float]:
         # deflection = u_rear - u_front (belts: the opposite); a rider's coordinate is
@@ -280,3 +322,8 @@ def _laws(veh: Vehicle3D, pending: list[PendingElement]) -> None:
                 coefs={cell_joint(name, fronts[j]): -1.0,
                        cell_joint(name, fronts[j + 1]): 1.0},
                 channel=f"{name}/beam{j}", path=j, beam=beam))
+    for w in veh.wheels:
+        for e in veh.wheel_elements(w):
+            pending.append(PendingElement(
+                name=f"{name}/{w.name}/{e.name}", vehicle=name, element=e, coefs=coefs_of(e),
+                channel=f"{name}/{w.name}/{e.name}"))

@@ -51,7 +51,9 @@ use the same [[vehicle]] tables (a 1-D vehicle description as it is) plus an opt
 path_edges, path_shares, yaw_inertia, ...) with an optional ``[vehicle.planar.beam]``
 (:class:`~mjcrash.model.BumperBeam`) and ``[vehicle.planar.outline]``
 (:class:`~mjcrash.model.Outline`: cell width, CRASH3 side and rear coefficients
-``side_a = "62 kN/m"``, ``side_b = 0.95e6`` in N/m^2, ...), and, for barrier_3d, a
+``side_a = "62 kN/m"``, ``side_b = 0.95e6`` in N/m^2, ...) and ``[vehicle.planar.wheel]``
+(:class:`~mjcrash.model.Wheel`: the front wheel lumps; the table turns them on with
+its defaults, ``mass = 0`` off), and, for barrier_3d, a
 ``[barrier]`` table
 (``type`` = rigid_wall | offset_rigid | offset_deformable | pole)::
 
@@ -119,6 +121,7 @@ from ..model import (
     Vehicle3D,
     VehicleImpact,
     VehicleImpact3D,
+    Wheel,
 )
 from ..model.meta import Kind
 from .atomic import write_text
@@ -164,11 +167,13 @@ def _fields_of(cls: type) -> Mapping[str, Field]:
 #: (fields not listed are structural: Vehicle.masses/elements are
 #: [[vehicle.mass]]/[[vehicle.element]], a scenario's vehicles are [[vehicle]],
 #: SledTest.pulse is [pulse], BarrierImpact3D.barrier is [barrier], Vehicle3D.vehicle is
-#: the [[vehicle]] itself and Vehicle3D.beam is [vehicle.planar.beam]).
+#: the [[vehicle]] itself, Vehicle3D.beam, .outline and .wheel are [vehicle.planar.beam],
+#: [vehicle.planar.outline] and [vehicle.planar.wheel]).
 FIELDS: Mapping[type, Mapping[str, Field]] = MappingProxyType({
     cls: _fields_of(cls)
     for cls in (Mass, Vehicle, *ELEMENT_TYPES.values(), *PULSE_TYPES.values(),
-                *SCENARIO_TYPES.values(), BumperBeam, Vehicle3D, Outline, *BARRIER_TYPES.values(),
+                *SCENARIO_TYPES.values(), BumperBeam, Vehicle3D, Outline, Wheel,
+                *BARRIER_TYPES.values(),
                 *SCENARIO_TYPES_3D.values())
 })
 
@@ -186,10 +191,11 @@ BARRIER_FIELDS: Mapping[type, str] = MappingProxyType({BarrierImpact3D: "barrier
 ALL_SCENARIO_TYPES: Mapping[str, type[Scenario]] = MappingProxyType({**SCENARIO_TYPES,
                                                            **SCENARIO_TYPES_3D})
 #: the [vehicle.planar] table of a 3D scene's vehicle, its [vehicle.planar.beam] and
-#: its [vehicle.planar.outline]
+#: its [vehicle.planar.outline] and [vehicle.planar.wheel]
 PLANAR = "planar"
 BEAM = "beam"
 OUTLINE = "outline"
+WHEEL = "wheel"
 #: scenario class -> its pulse field, filled from [pulse]
 PULSE_FIELDS: Mapping[type, str] = MappingProxyType({SledTest: "pulse"})
 #: Vehicle field -> its array-of-tables key in a vehicle
@@ -436,7 +442,7 @@ def _read_vehicle3d(table: Mapping[str, Any], source: str, path: str) -> Vehicle
     ppath = _join(path, PLANAR)
     planar = _table(table.get(PLANAR, {}), source, ppath, "[vehicle.planar]")
     kwargs = _read_fields(Vehicle3D, planar, source, ppath, "[vehicle.planar]",
-                          extra=(BEAM, OUTLINE))
+                          extra=(BEAM, OUTLINE, WHEEL))
     if BEAM in planar:
         bpath = _join(ppath, BEAM)
         beam = _table(planar[BEAM], source, bpath, "[vehicle.planar.beam]")
@@ -447,6 +453,11 @@ def _read_vehicle3d(table: Mapping[str, Any], source: str, path: str) -> Vehicle
         outline = _table(planar[OUTLINE], source, opath, "[vehicle.planar.outline]")
         kwargs[OUTLINE] = _construct(Outline, _read_fields(Outline, outline, source, opath,
                                                            "an outline"), source, opath)
+    if WHEEL in planar:
+        wpath = _join(ppath, WHEEL)
+        wheel = _table(planar[WHEEL], source, wpath, "[vehicle.planar.wheel]")
+        kwargs[WHEEL] = _construct(Wheel, _read_fields(Wheel, wheel, source, wpath,
+                                                       "a wheel"), source, wpath)
     kwargs["vehicle"] = vehicle
     return _construct(Vehicle3D, kwargs, source, path)
 
@@ -613,6 +624,8 @@ def _write_vehicle3d(v: Vehicle3D) -> dict[str, Any]:
     planar = _write_fields(v)
     planar[BEAM] = _write_fields(v.beam)
     planar[OUTLINE] = _write_fields(v.outline)
+    if v.wheel is not None:  # TOML has no null: no table, no wheel
+        planar[WHEEL] = _write_fields(v.wheel)
     out[PLANAR] = planar
     return out
 
@@ -672,7 +685,8 @@ def dumps(scenario: Scenario) -> str:
     """TOML text of ``scenario`` in SI numbers (kg, m, s, N, ...); ``loads(dumps(s)) == s``.
 
     The layout is the scene-file layout ([scenario], [barrier], [[vehicle]],
-    [vehicle.planar], [vehicle.planar.beam], [[vehicle.mass]], [[vehicle.element]],
+    [vehicle.planar], [vehicle.planar.beam], [vehicle.planar.outline],
+    [vehicle.planar.wheel], [[vehicle.mass]], [[vehicle.element]],
     [pulse]); values are written with tomli_w (angles in rad).
     """
     d = to_dict(scenario)
@@ -685,9 +699,9 @@ def dumps(scenario: Scenario) -> str:
                if k not in VEHICLE_CHILDREN.values() and k != PLANAR}
         chunks.append(_chunk("[[vehicle]]", own))
         if PLANAR in v:
-            planar = {k: x for k, x in v[PLANAR].items() if k not in (BEAM, OUTLINE)}
+            planar = {k: x for k, x in v[PLANAR].items() if k not in (BEAM, OUTLINE, WHEEL)}
             chunks.append(_chunk(f"[vehicle.{PLANAR}]", planar))
-            for sub in (BEAM, OUTLINE):
+            for sub in (BEAM, OUTLINE, WHEEL):
                 if sub in v[PLANAR]:
                     chunks.append(_chunk(f"[vehicle.{PLANAR}.{sub}]", v[PLANAR][sub]))
         chunks.extend(_chunk("[[vehicle.mass]]", m) for m in v["mass"])

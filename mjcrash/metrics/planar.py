@@ -247,7 +247,7 @@ def _extent(ys: np.ndarray, cs: np.ndarray, level: float) -> tuple[float, float]
 
 def _absorbed(result: Result, veh: Vehicle3D) -> float:
     """J absorbed at the end by all of a vehicle's laws: its riders' elements, its
-    cells' laws and its bumper beams."""
+    cells' laws, its bumper beams and its wheels' stops."""
     n = veh.name
     front = {e.name for e in veh.front_elements()}
     keys = [f"{n}/{e.name}/absorbed" for e in veh.v.elements if e.name not in front]
@@ -257,6 +257,8 @@ def _absorbed(result: Result, veh: Vehicle3D) -> float:
             keys.append(f"{n}/{cell.name}/{law}/absorbed")
     keys += [k for k in result.channels
              if k.startswith(f"{n}/beam") and k.endswith("/absorbed")]
+    keys += [f"{n}/{w.name}/{e.name}/absorbed" for w in veh.wheels
+             for e in veh.wheel_elements(w)]
     return float(sum(result[k][-1] for k in keys))
 
 

@@ -74,6 +74,7 @@ from .scenario import (
     VehicleImpact,
 )
 from .vehicle import Mass, Vehicle
+from .wheel import Wheel, WheelLump
 
 __all__ = [
     "BARRIER", "BARRIER_HALF_HEIGHT", "BARRIER_MARGIN", "BARRIER_THICKNESS", "BARRIER_TYPES",
@@ -85,5 +86,6 @@ __all__ = [
     "Maxwell", "OffsetBarrier", "OneSided", "Outline", "Pole", "PoleMissWarning", "Pulse",
     "RigidWall", "Scenario", "SeriesSolid", "Side", "SinePulse", "SledTest", "Spring",
     "StandardSolid", "TablePulse", "TeswPulse", "Vehicle", "Vehicle3D", "VehicleImpact",
-    "VehicleImpact3D", "VehiclePose", "layout", "scaled_element", "yaw_inertia_of_box",
+    "VehicleImpact3D", "VehiclePose", "Wheel", "WheelLump", "layout", "scaled_element",
+    "yaw_inertia_of_box",
 ]

@@ -58,6 +58,7 @@ from .meta import COUNT, FLAG, INERTIA, TEXT, quantity, series
 from .outline import ROWS, Cell, Outline, cell_law, held, row_cells, scaled_element
 from .scenario import Scenario
 from .vehicle import Vehicle
+from .wheel import Wheel, WheelLump, wheel_law
 
 __all__ = [
     "BARRIER_TYPES", "SCENARIO_TYPES_3D", "AnyBarrier", "BarrierImpact3D", "BumperBeam",
@@ -152,6 +153,11 @@ class Vehicle3D:
         braked: tyres locked (friction also along the vehicle axis), else free rolling
             (friction across it only).
         outline: the cells all round (:class:`~mjcrash.model.outline.Outline`).
+        wheel: the front wheels as stiff lumps behind the front cells
+            (:class:`~mjcrash.model.wheel.Wheel`); None (the default) or mass 0: none,
+            the model without them. Off by default because its values are estimates
+            fitted to no test and it matters only where the front crush reaches the
+            wheels (small and low overlaps); the built-in small-overlap scene turns it on.
     """
 
     vehicle: Vehicle
@@ -167,6 +173,7 @@ class Vehicle3D:
     track: float | None = field(default=None, metadata=quantity("length"))
     braked: bool = field(default=False, metadata=FLAG)
     outline: Outline = field(default_factory=Outline)
+    wheel: Wheel | None = None
 
     def __post_init__(self) -> None:
         v = self.vehicle
@@ -207,6 +214,8 @@ class Vehicle3D:
             _fail(o, "beam", self.beam, "must be a BumperBeam")
         if not isinstance(self.outline, Outline):
             _fail(o, "outline", self.outline, "must be an Outline")
+        if self.wheel is not None and not isinstance(self.wheel, Wheel):
+            _fail(o, "wheel", self.wheel, "must be a Wheel or None")
         if not isinstance(self.braked, bool):
             _fail(o, "braked", self.braked, "must be true or false")
         for attr in ("yaw_inertia", "cg_to_front", "crush_zone", "wheelbase", "track"):
@@ -252,13 +261,23 @@ class Vehicle3D:
             raise ValueError(f"{o}.outline: {exc}") from None
         if self.body_share <= 0.0:
             _fail(o, "outline", self.outline,
-                  f"the cells ({sum(c.mass for c in cells):g} kg) would take all of the body "
+                  f"the cells ({sum(c.mass for c in cells):g} kg) and wheels "
+                  f"({sum(w.mass for w in self.wheels):g} kg) would take all of the body "
                   f"mass {v.mass(self.body_mass).mass:g} kg")
         a = self.cg_front
         front_axle = 0.5 * (v.length - self.wheelbase_m)
         if not front_axle < a < front_axle + self.wheelbase_m:
             _fail(o, "cg_to_front", a, f"the centre of mass must lie between the axles "
                   f"({front_axle:g} and {front_axle + self.wheelbase_m:g} m behind the front)")
+        w = self.wheel
+        if w is not None and w.enabled:
+            if w.radius >= front_axle:
+                _fail(o, "wheel.radius", w.radius, f"the tyre must lie behind the front face "
+                      f"(the front axle is {front_axle:g} m behind it)")
+            if 0.5 * (self.track_m + w.width) > 0.5 * v.width:
+                _fail(o, "wheel.width", w.width, f"the tyre must lie inside the outline: half "
+                      f"the track ({0.5 * self.track_m:g} m) plus half the tyre's width is "
+                      f"more than half the vehicle's width {0.5 * v.width:g} m")
 
     # -- derived layout (SI) --------------------------------------------------------
     @property
@@ -287,7 +306,8 @@ class Vehicle3D:
     @property
     def body_share(self) -> float:
         """kg, the rigid body's own mass (its 1-D mass less the cells' masses)."""
-        return self.v.mass(self.body_mass).mass - sum(c.mass for c in self.cells)
+        return self.v.mass(self.body_mass).mass - sum(c.mass for c in self.cells) - \
+            sum(w.mass for w in self.wheels)
 
     @property
     def edges(self) -> tuple[float, ...]:
@@ -360,6 +380,25 @@ class Vehicle3D:
         nr = w * xf / self.wheelbase_m
         t = 0.5 * self.track_m
         return ((xf, -t, 0.5 * nf), (xf, t, 0.5 * nf), (xr, -t, 0.5 * nr), (xr, t, 0.5 * nr))
+
+    @property
+    def wheels(self) -> tuple[WheelLump, ...]:
+        """The front wheel lumps, left then right (none without an enabled ``wheel``):
+        at the front axle, half the track to each side (:mod:`mjcrash.model.wheel`)."""
+        w = self.wheel
+        if w is None or not w.enabled:
+            return ()
+        x = self.tyres[0][0]
+        t = 0.5 * self.track_m
+        return tuple(WheelLump(index=j, centre=(x, y), mass=w.mass, radius=w.radius,
+                               width=w.width, travel=w.travel)
+                     for j, y in enumerate((t, -t)))
+
+    def wheel_elements(self, lump: WheelLump) -> tuple[AnyElement, ...]:
+        """The law of a wheel lump: ``stop`` between it and the body mass
+        (:func:`~mjcrash.model.wheel.wheel_law`)."""
+        assert self.wheel is not None
+        return (wheel_law(self.wheel, lump.name, self.body_mass),)
 
     def front_elements(self) -> tuple[AnyElement, ...]:
         """The 1-D elements that end on ``barrier`` (shared out across the front cells)."""

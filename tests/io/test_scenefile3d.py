@@ -25,6 +25,7 @@ from mjcrash.model import (
     RigidWall,
     Vehicle3D,
     VehicleImpact3D,
+    Wheel,
 )
 from mjcrash.model.outline import Outline
 
@@ -104,11 +105,11 @@ def test_layout_of_a_3d_file() -> None:
 
 def test_fields_table_covers_every_3d_dataclass_field() -> None:
     structural = {
-        Vehicle3D: {"vehicle", "beam", "outline"},
+        Vehicle3D: {"vehicle", "beam", "outline", "wheel"},
         BarrierImpact3D: {"vehicle", "barrier"},
         VehicleImpact3D: {"vehicle_a", "vehicle_b"},
     }
-    for cls in [Vehicle3D, BumperBeam, Outline, *BARRIER_TYPES.values(),
+    for cls in [Vehicle3D, BumperBeam, Outline, Wheel, *BARRIER_TYPES.values(),
                 *SCENARIO_TYPES_3D.values()]:
         names = {f.name for f in dataclasses.fields(cls)}
         assert names == set(scenefile.FIELDS[cls]) | structural.get(cls, set()), cls.__name__
