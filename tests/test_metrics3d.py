@@ -90,7 +90,8 @@ def test_values_come_from_the_channels(small_overlap: Result) -> None:
     assert v.ees == pytest.approx(energy_equivalent_speed(
         sum(d.absorbed for d in v.damage) + sum(
             r[f"car/{e.name}/absorbed"][-1] for e in car.v.elements
-            if e.name not in {f.name for f in car.front_elements()}), car.total_mass), rel=1e-2)
+            if e.name not in {f.name for f in car.front_elements()}) + sum(
+            r[f"car/{w.name}/stop/absorbed"][-1] for w in car.wheels), car.total_mass), rel=1e-2)
 
 
 def test_damage_of_a_row(small_overlap: Result) -> None:

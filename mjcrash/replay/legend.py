@@ -36,6 +36,8 @@ GAP = 0.04
 TICK_LABEL_PX = 21
 #: a range grown for its legend keeps at least this many labelled ticks
 MIN_LABELS = 4
+#: a given base range keeps at least this many (else it is widened to its step)
+MIN_BASE_LABELS = 3
 
 CORNERS = ("LeftTop", "RightTop", "LeftBottom", "RightBottom")
 
@@ -115,8 +117,9 @@ def value_range(lines: Sequence[tuple[np.ndarray, np.ndarray]], box: LegendBox, 
     on purpose (``base`` set by the reference pulse) and are not kept clear.
     height_px: the plot's height; given, the range grows only as far as its labelled
     ticks stay at least :data:`MIN_LABELS` or keep the step of the range before growing
-    (then the legend is not clear). None when there is nothing finite to plot and no
-    base.
+    (then the legend is not clear); a ``base`` that would keep fewer than
+    :data:`MIN_BASE_LABELS` labelled ticks there is first widened out to multiples of its
+    tick step. None when there is nothing finite to plot and no base.
     """
     finite = [(np.asarray(t, float), np.asarray(y, float)) for t, y in lines]
     finite = [(t[np.isfinite(y)], y[np.isfinite(y)]) for t, y in finite]
@@ -133,6 +136,10 @@ def value_range(lines: Sequence[tuple[np.ndarray, np.ndarray]], box: LegendBox, 
         lo, hi = base
         if not hi > lo:
             raise ValueError(f"base = {base!r}: hi must exceed lo")
+        if height_px is not None and labelled_ticks(lo, hi, height_px) < MIN_BASE_LABELS:
+            # a range just past a power of ten labels only 2 ticks: out to its step
+            step = tick_step(lo, hi, height_px)
+            lo, hi = math.floor(lo / step) * step, math.ceil(hi / step) * step
     if not finite:
         return ValueRange(lo, hi, True)
     t0 = min(float(t.min()) for t, _y in finite)
