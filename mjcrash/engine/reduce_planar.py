@@ -36,7 +36,8 @@ Channels (SI, rad) added to the 1-D ones:
   1-D metrics apply; bumper beams ``<veh>/beam<j>/...`` (between front cells j, j+1).
 * Front wheel lumps (:mod:`mjcrash.model.wheel`; ``wheel0`` left, ``wheel1`` right, only
   with an enabled wheel): ``<veh>/wheel<j>/travel`` (m, its rearward displacement
-  relative to the body, >= 0) and ``/travel_rate`` (m/s); its law
+  relative to the body, >= 0), ``/travel_rate`` (m/s) and ``/set`` (m, its law's
+  permanent set: how far it stays driven back); its law
   ``<veh>/wheel<j>/stop/deflection|force|absorbed|elastic``, in the ledger like every law.
 * ``<veh>/contact/f_x``, ``/f_y`` (N), ``/m_z`` (N m about the centre of mass) and
   ``/force`` (N, magnitude): the contact on the vehicle, J211 axes; likewise

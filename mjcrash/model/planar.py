@@ -14,7 +14,10 @@ A vehicle in a 3D scene (:class:`Vehicle3D`) wraps a 1-D :class:`~mjcrash.model.
   (``paths``, ``path_edges``, ``path_shares``: a path's share spread over its width);
   the sides and the rear carry CRASH3 laws. The cells meet the partner through MuJoCo
   contact with friction, so geometry decides which of them engage and glancing
-  contacts slide.
+  contacts slide;
+* optionally (``wheel``) a stiff lump per front wheel behind the front cells, driven
+  back into the hinge pillar and sill once the front ahead of it has crushed
+  (:mod:`mjcrash.model.wheel`).
 
 Inputs are in the model's frame: x forward, y to the left, z up, angles
 counter-clockwise (the outputs of a run are in SAE J211 axes, see
