@@ -3,7 +3,7 @@
 scenario -> :func:`build` (typed pending elements wired into an MjSpec, the timestep
 rule; or, for a case of a structure already built, :class:`CaseBuilder` /
 :func:`rebuild_like`: the built model's values rewritten, no compile: any value of a
-1-D case, :class:`Reparameteriser`; the speeds of a 3D case, :class:`Reparameteriser3D`) ->
+1-D case, :class:`Reparameteriser`; the impact of a 3D case, :class:`Reparameteriser3D`) ->
 :func:`record_many` (one ``mujoco.batch`` recorder) -> the family's reducer (one energy
 ledger) -> :class:`mjcrash.result.Result`. :mod:`.table` maps each scenario
 type to its family (builder, reducer).

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import mujoco
 import numpy as np
@@ -123,6 +123,10 @@ class BuiltModel3D(Built):
     layout: Layout
     omega_loading: float = 0.0
     omega_unloading: float = 0.0
+    #: the timestep rule's inputs, kept for models derived from this one
+    #: (:mod:`.reparam3d`): the laws' rows and the tyres' (site, limits)
+    law_rows: tuple = field(default=(), repr=False)
+    tyre_rows: tuple = field(default=(), repr=False)
 
     def to_xml(self) -> str:
         """The model as MJCF with every number the dynamics depend on written exactly
@@ -271,49 +275,72 @@ class _Builder:
             j.solref_limit = solref
             j.solimp_limit = solimp
 
-    def rates(self, model: mujoco.MjModel) -> tuple[float, float, float]:
-        """(omega_loading, omega_unloading, damping rate) of the compiled model at its
-        impact configuration (see the module docstring)."""
-        data = mujoco.MjData(model)
-        mujoco.mj_forward(model, data)
-        nv = model.nv
-        mass = np.zeros((nv, nv))
-        mujoco.mj_fullM(model, data, mass)
+    def tyre_rows(self) -> tuple[tuple[str, float, float], ...]:
+        """(site name, longitudinal limit N, lateral limit N) of every tyre."""
+        return tuple((f"{v.name}/tyre{j}", t["limit_long"], t["limit_lat"])
+                     for v in self.vehicles for j, t in enumerate(v.tyres))
 
-        dof_of = {mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j):
-                  int(model.jnt_dofadr[j]) for j in range(model.njnt)}
 
-        k_load = np.zeros((nv, nv))
-        k_unload = np.zeros((nv, nv))
-        cmat = np.zeros((nv, nv))
-        for p in self.pending:
-            # a law's row has a few dofs: its outer product added on those entries only,
-            # the same products in the same order as the dense sum (the other entries
-            # would add exact zeros), so the matrices are those of the dense sum exactly
-            row: dict[int, float] = {}
-            for jname, coef in p.coefs.items():
-                d = dof_of[jname]
-                row[d] = row.get(d, 0.0) + coef
-            idx = np.fromiter(row, dtype=int, count=len(row))
-            vals = np.fromiter(row.values(), dtype=float, count=len(row))
-            block = np.ix_(idx, idx)
-            outer = np.outer(vals, vals)
-            kl, ku = _loading_stiffness(p)
-            k_load[block] += kl * outer
-            k_unload[block] += ku * outer
-            cmat[block] += p.law_damping * outer
-        for v in self.vehicles:
-            for j, t in enumerate(v.tyres):
-                sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{v.name}/tyre{j}")
-                jacp = np.zeros((3, nv))
-                mujoco.mj_jacSite(model, data, jacp, None, sid)
-                frame = data.site_xmat[sid].reshape(3, 3)
-                for axis, limit in ((0, t["limit_long"]), (1, t["limit_lat"])):
-                    if limit > 0.0:
-                        row = frame[:, axis] @ jacp
-                        cmat += limit / TYRE_SLIP * np.outer(row, row)
-        lk, lc, lu = largest_eigenvalues(mass, k_load, cmat, k_unload)
-        return math.sqrt(max(lk, 0.0)), math.sqrt(max(lu, 0.0)), max(lc, 0.0)
+#: one law's row in the timestep rule: (dofs, coefficients, loading and unloading
+#: stiffness N/m, damping N s/m)
+LawRow = tuple[np.ndarray, np.ndarray, float, float, float]
+
+
+def law_rows(pending: list[PendingElement], model: mujoco.MjModel) -> tuple[LawRow, ...]:
+    """The laws' rows of the timestep rule, on the dofs of ``model``."""
+    dof_of = {mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j):
+              int(model.jnt_dofadr[j]) for j in range(model.njnt)}
+    rows = []
+    for p in pending:
+        row: dict[int, float] = {}
+        for jname, coef in p.coefs.items():
+            d = dof_of[jname]
+            row[d] = row.get(d, 0.0) + coef
+        idx = np.fromiter(row, dtype=int, count=len(row))
+        vals = np.fromiter(row.values(), dtype=float, count=len(row))
+        kl, ku = _loading_stiffness(p)
+        rows.append((idx, vals, kl, ku, p.law_damping))
+    return tuple(rows)
+
+
+def model_rates(model: mujoco.MjModel, rows: tuple[LawRow, ...],
+                tyres: tuple[tuple[str, float, float], ...]) -> tuple[float, float, float]:
+    """(omega_loading, omega_unloading, damping rate) of ``model`` at qpos0 with the
+    laws ``rows`` and the tyres ``tyres`` (:meth:`_Builder.tyre_rows`)."""
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    nv = model.nv
+    mass = np.zeros((nv, nv))
+    mujoco.mj_fullM(model, data, mass)
+    k_load = np.zeros((nv, nv))
+    k_unload = np.zeros((nv, nv))
+    cmat = np.zeros((nv, nv))
+    for idx, vals, kl, ku, c in rows:
+        # a law's row has a few dofs: its outer product added on those entries only,
+        # the same products in the same order as the dense sum (the other entries
+        # would add exact zeros), so the matrices are those of the dense sum exactly
+        block = np.ix_(idx, idx)
+        outer = np.outer(vals, vals)
+        k_load[block] += kl * outer
+        k_unload[block] += ku * outer
+        cmat[block] += c * outer
+    for site, limit_long, limit_lat in tyres:
+        sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, site)
+        jacp = np.zeros((3, nv))
+        mujoco.mj_jacSite(model, data, jacp, None, sid)
+        frame = data.site_xmat[sid].reshape(3, 3)
+        for axis, limit in ((0, limit_long), (1, limit_lat)):
+            if limit > 0.0:
+                row = frame[:, axis] @ jacp
+                cmat += limit / TYRE_SLIP * np.outer(row, row)
+    lk, lc, lu = largest_eigenvalues(mass, k_load, cmat, k_unload)
+    return math.sqrt(max(lk, 0.0)), math.sqrt(max(lu, 0.0)), max(lc, 0.0)
+
+
+def timestep_where(w_unload: float) -> str:
+    """What a refused 3D timestep was chosen for (the timestep rule's message)."""
+    return (" (the laws' loading and damping on the cells and masses, and "
+            f"{1 / UNLOADING_MARGIN:g} x the unloading frequency {w_unload:.6g} rad/s)")
 
 
 def build3d(scenario: Scenario) -> BuiltModel3D:
@@ -327,14 +354,12 @@ def build3d(scenario: Scenario) -> BuiltModel3D:
     wire(b.spec, b.pending)
     b.spec.option.timestep = 1e-5  # placeholder for the first compile
     first = compile_spec(b.spec, scenario.kind)
-    w_load, w_unload, rate = b.rates(first)
+    rows, tyres = law_rows(b.pending, first), b.tyre_rows()
+    w_load, w_unload, rate = model_rates(first, rows, tyres)
     omega_max = max(w_load, rate, w_unload / UNLOADING_MARGIN)
     # every 3D damper (tendon, plugin law, tyre) acts at the start of the step
     h = choose_timestep(scenario, omega_max, explicit_rate=rate,
-                        explicit_limit=H_RATE_EXPLICIT_PLANAR,
-                        where=" (the laws' loading and damping on the cells and masses, and "
-                              f"{1 / UNLOADING_MARGIN:g} x the unloading frequency "
-                              f"{w_unload:.6g} rad/s)")
+                        explicit_limit=H_RATE_EXPLICIT_PLANAR, where=timestep_where(w_unload))
     tau = 1.0 / (CONTACT_DAMPRATIO * omega_max)
     b.contact(tau, scenario.contact_friction)
     b.spec.option.timestep = h
@@ -346,7 +371,8 @@ def build3d(scenario: Scenario) -> BuiltModel3D:
             qvel[first.jnt_dofadr[jid]] = value
     b.spec.add_key(name=KEYFRAME, qvel=[float(x) for x in qvel], qpos=[0.0] * first.nq)
     model = compile_spec(b.spec, scenario.kind)
-    return _slots(b, scenario, model, h, omega_max, tau, w_load, w_unload)
+    built = _slots(b, scenario, model, h, omega_max, tau, w_load, w_unload)
+    return replace(built, law_rows=rows, tyre_rows=tyres)
 
 
 def _slots(b: _Builder, sc: Scenario, model: mujoco.MjModel, h: float, omega_max: float,

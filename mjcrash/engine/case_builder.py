@@ -2,10 +2,10 @@
 
 :class:`CaseBuilder` builds the first case of each structure in full and derives the
 others from it by writing values into a copy of its compiled model: every value of a
-1-D case (:class:`.reparam.Reparameteriser`), the speeds of a 3D case
-(:class:`.reparam3d.Reparameteriser3D`). A case it cannot derive is built in full. The
-derived models equal fresh builds field by field (``tests/engine/test_reparam.py``,
-``tests/engine/test_reparam3d.py``).
+1-D case (:class:`.reparam.Reparameteriser`), the impact of a 3D case (speeds, headings,
+overlap, offset, angles: :class:`.reparam3d.Reparameteriser3D`). A case it cannot
+derive is built in full. The derived models equal fresh builds field by field
+(``tests/engine/test_reparam.py``, ``tests/engine/test_reparam3d.py``).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ __all__ = ["CaseBuilder", "rebuild_like"]
 class CaseBuilder:
     """Builds the cases of a sweep: the first case of each 1-D structure in full, the
     others derived from it (:class:`~.reparam.Reparameteriser`); the first 3D case of
-    each structure in full, its speed-only variants derived from it
+    each structure in full, its impact variants derived from it
     (:class:`~.reparam3d.Reparameteriser3D`); other families in full. Not thread-safe:
     one per thread."""
 
@@ -37,8 +37,9 @@ class CaseBuilder:
         family = family_of(scenario)
         if family.build is not build_lumped:
             for rep3 in self._reps3d:
-                if rep3.matches(scenario):
-                    return rep3(scenario)
+                derived = rep3.derive(scenario)
+                if derived is not None:
+                    return derived
             built = family.build(scenario)
             rep3 = Reparameteriser3D.of(built)
             if rep3 is not None:
@@ -57,12 +58,12 @@ class CaseBuilder:
 
 def rebuild_like(template: Built, scenario: Scenario) -> Built:
     """The built model of ``scenario``, derived from ``template`` by writing the fields
-    that differ where both have one structure (a 3D template: where only the speeds
-    differ), else a full build (:func:`mjcrash.engine.build`). Equal, field by field, to
+    that differ where both have one structure (a 3D template: where only the impact
+    differs), else a full build (:func:`mjcrash.engine.build`). Equal, field by field, to
     a fresh build. For many cases keep one :class:`CaseBuilder` instead (it keeps its
     templates and their index maps)."""
     rep3 = Reparameteriser3D.of(template)
     if rep3 is not None:
-        return rep3(scenario) if rep3.matches(scenario) else family_of(scenario).build(scenario)
+        return rep3(scenario)
     rep = Reparameteriser.of(template)
     return family_of(scenario).build(scenario) if rep is None else rep(scenario)

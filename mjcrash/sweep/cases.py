@@ -194,7 +194,7 @@ def run_chunk(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, float]],
 def _run_alone(scene: Mapping[str, Any], chunk: Sequence[Mapping[str, float]],
                alone: list[int], rows: list[dict[str, Any]], nthread: int) -> None:
     """The cases that run one per Python thread (3D), into ``rows``; each thread builds
-    its cases with its own ``engine.CaseBuilder`` (speed-only variants of a 3D case it
+    its cases with its own ``engine.CaseBuilder`` (impact variants of a 3D case it
     has built are derived from it, not compiled)."""
     eng = _engine()
     local = threading.local()

@@ -1,9 +1,9 @@
-"""Speed-only variants of 3D models (mjcrash.engine.reparam3d) against fresh builds.
+"""Impact variants of 3D models (mjcrash.engine.reparam3d) against fresh builds.
 
 The reference is an independent build of each case. Every numeric attribute of the
 MjModel must be bit for bit equal, and so must the built model's slots, its MJCF, its
-MJB and the Result of a run; a case that differs in anything but its speeds is built in
-full.
+MJB and the Result of a run; a case that differs in anything but its impact (speeds,
+headings, overlap, offset, angles) is built in full.
 """
 
 from __future__ import annotations
@@ -20,39 +20,54 @@ from mjcrash.sweep.spec import apply
 
 from .test_reparam import differing_fields, same
 
-#: scene -> its speed fields and (low, high) m/s of the random cases: a rigid wall (its
-#: length follows the speed), an offset barrier, a pole, a deformable barrier face, car
-#: to car (both speeds)
-SPEEDS: dict[str, dict[str, tuple[float, float]]] = {
-    "wall_3d_56kph": {"speed": (10.0, 20.0)},
-    "oblique_wall_50kph": {"speed": (10.0, 16.0)},
-    "small_overlap_64kph": {"speed": (14.0, 19.0)},
-    "pole_32kph": {"speed": (7.0, 11.0)},
+#: scene -> {field: (low, high)} of the random impact variants (SI; ``barrier.X`` a field
+#: of the scene's barrier): a rigid wall (its length follows the speed), a turned wall,
+#: an offset barrier, a pole, a deformable barrier face (speed only: its faces carry
+#: laws), car to car head-on with an offset and obliquely with an overlap
+IMPACTS: dict[str, dict[str, tuple[float, float]]] = {
+    "wall_3d_56kph": {"speed": (10.0, 20.0), "heading": (-0.2, 0.2)},
+    "oblique_wall_50kph": {"speed": (10.0, 16.0), "barrier.angle": (0.2, 0.6)},
+    "small_overlap_64kph": {"speed": (14.0, 19.0), "barrier.overlap": (0.15, 0.35)},
+    "pole_offset_32kph": {"speed": (7.0, 11.0), "barrier.offset": (-0.6, 0.6)},
     "odb_r94_56kph": {"speed": (13.0, 17.0)},
-    "car_to_car_offset_50kph": {"speed_a": (10.0, 16.0), "speed_b": (0.0, 16.0)},
+    "car_to_car_offset_50kph": {"speed_a": (10.0, 16.0), "speed_b": (0.0, 16.0),
+                                "offset": (0.4, 1.4), "heading": (2.9, 3.3)},
+    "oblique_low_overlap_56kph": {"speed_a": (12.0, 18.0), "impact_angle": (-0.3, 0.1),
+                                  "overlap": (0.1, 0.5)},
 }
 
 
 def scenario(name: str, values: dict[str, float]):
+    """A sweep case of a built-in scene (the sweep's own parameter names)."""
     return scenefile.from_dict(apply(scenefile.to_dict(scenes.load(name)), values),
                                source="test case")
 
 
+def variant(name: str, values: dict[str, float]):
+    sc = scenes.load(name)
+    top = {k: v for k, v in values.items() if not k.startswith("barrier.")}
+    bar = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("barrier.")}
+    if bar:
+        top["barrier"] = dataclasses.replace(sc.barrier, **bar)
+    return dataclasses.replace(sc, **top)
+
+
 def cases(name: str, n: int, seed: int) -> list[dict[str, float]]:
     rng = np.random.default_rng(seed)
-    return [{k: float(rng.uniform(lo, hi)) for k, (lo, hi) in SPEEDS[name].items()}
+    return [{k: float(rng.uniform(lo, hi)) for k, (lo, hi) in IMPACTS[name].items()}
             for _ in range(n)]
 
 
-@pytest.mark.parametrize("name", sorted(SPEEDS))
-def test_speed_variant_equals_a_fresh_build(name: str) -> None:
+@pytest.mark.parametrize("name", sorted(IMPACTS))
+def test_impact_variant_equals_a_fresh_build(name: str) -> None:
     template = build(scenes.load(name))
     rep = Reparameteriser3D.of(template)
     assert rep is not None
     for values in cases(name, 2, seed=len(name)):
-        sc = scenario(name, values)
-        assert rep.matches(sc), f"{name} {values}: a speed-only case does not match"
-        fresh, derived = build(sc), rep(sc)
+        sc = variant(name, values)
+        derived = rep.derive(sc)
+        assert derived is not None, f"{name} {values}: an impact variant was not derived"
+        fresh = build(sc)
         assert derived.model is not template.model
         assert differing_fields(fresh.model, derived.model) == [], (name, values)
         assert differing_fields(fresh.model, derived.spec.compile()) == [], \
@@ -68,12 +83,16 @@ def test_speed_variant_equals_a_fresh_build(name: str) -> None:
         f"{name}: deriving cases changed the template's model"
 
 
-def test_results_of_a_derived_3d_model_are_those_of_a_fresh_build() -> None:
-    name = "wall_3d_56kph"
+@pytest.mark.parametrize("name,values", [
+    ("wall_3d_56kph", {"speed": 13.0}),
+    ("oblique_low_overlap_56kph", {"impact_angle": -0.2, "overlap": 0.3}),
+])
+def test_results_of_a_derived_3d_model_are_those_of_a_fresh_build(name, values) -> None:
     template = build(scenes.load(name))
-    sc = scenario(name, {"speed": 13.0})
+    sc = variant(name, values)
     fresh, derived = run(build(sc)), run(rebuild_like(template, sc))
     assert fresh.channels.keys() == derived.channels.keys()
+    assert len(fresh.channels) > 100
     for key, x in fresh.channels.items():
         assert np.array_equal(x, derived.channels[key]), f"{name}: channel {key}"
     for attr in ("timestep", "energy_error", "omega_max"):
@@ -84,12 +103,12 @@ def test_results_of_a_derived_3d_model_are_those_of_a_fresh_build() -> None:
     {"contact_friction": 0.1}, {"ground_friction": 0.3}, {"duration": 0.12},
     {"car.cabin.mass": 1300.0}, {"front_structure.scale": 1.1},
 ])
-def test_a_case_that_differs_in_more_than_speed_is_built_in_full(values) -> None:
+def test_a_case_that_differs_in_more_than_its_impact_is_built_in_full(values) -> None:
     name = "small_overlap_64kph"
     template = build(scenes.load(name))
     rep = Reparameteriser3D.of(template)
     sc = scenario(name, {"speed": 15.0, **values})
-    assert not rep.matches(sc), f"{values}: matched as a speed-only variant"
+    assert not rep.matches(sc), f"{values}: matched as an impact variant"
     derived = rebuild_like(template, sc)
     assert differing_fields(build(sc).model, derived.model) == [], values
 
@@ -105,6 +124,15 @@ def test_case_builder_derives_3d_speed_variants_and_builds_others() -> None:
     assert differing_fields(build(scenario(name, {"speed": 9.5})).model, second.model) == []
     assert differing_fields(build(scenario(name, {"speed": 9.5, "contact_friction": 0.5})
                                   ).model, other.model) == []
+
+
+def test_moving_deformable_faces_or_a_resized_pole_is_built_in_full() -> None:
+    for name, values in (("odb_r94_56kph", {"barrier.overlap": 0.5}),
+                         ("pole_32kph", {"barrier.diameter": 0.3})):
+        template = build(scenes.load(name))
+        sc = variant(name, values)
+        assert Reparameteriser3D.of(template).derive(sc) is None, (name, values)
+        assert differing_fields(build(sc).model, rebuild_like(template, sc).model) == []
 
 
 def test_no_3d_reparameteriser_for_a_1d_model() -> None:
