@@ -1,7 +1,11 @@
 """small_overlap_64kph with and without the front wheel lumps: delta-V, yaw, peak pulse
 and the CPU time of building and running (time.process_time, best of 5).
 
-    PYTHONPATH=. python analysis/wheel_small_overlap.py
+Run it from the repository root (half a minute)::
+
+    python analysis/wheel_small_overlap.py
+
+It prints a table and writes it to ``analysis/report/wheel_small_overlap.md``.
 """
 
 from __future__ import annotations
@@ -10,12 +14,14 @@ import math
 import sys
 import time
 from dataclasses import replace
+from pathlib import Path
 
 from mjcrash import scenes
 from mjcrash.engine import build, simulate
 from mjcrash.metrics import metrics
 
 G0 = 9.80665
+REPORT = Path(__file__).resolve().parent / "report" / "wheel_small_overlap.md"
 
 
 def best(f, n: int = 5) -> float:
@@ -30,8 +36,10 @@ def best(f, n: int = 5) -> float:
 def main() -> None:
     on = scenes.load("small_overlap_64kph")
     off = replace(on, vehicle=replace(on.vehicle, wheel=None))
-    out = sys.stdout
-    out.write("| | wheels | no wheels |\n|---|---|---|\n")
+    lines = ["# small_overlap_64kph with and without the front wheel lumps", "",
+             "Written by `python analysis/wheel_small_overlap.py` (CPU times: "
+             "time.process_time, best of 5, on a shared 2-core machine).", "",
+             "| | wheels | no wheels |", "|---|---|---|"]
     rows: dict[str, list[str]] = {}
     for sc in (on, off):
         r = simulate(sc)
@@ -60,8 +68,10 @@ def main() -> None:
         }
         for k, v in values.items():
             rows.setdefault(k, []).append(v)
-    for k, (a, b) in rows.items():
-        out.write(f"| {k} | {a} | {b} |\n")
+    lines += [f"| {k} | {a} | {b} |" for k, (a, b) in rows.items()]
+    sys.stdout.write("\n".join(lines) + "\n")
+    REPORT.parent.mkdir(parents=True, exist_ok=True)
+    REPORT.write_text("\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

@@ -12,8 +12,10 @@ template: a copy of the compiled model with
   axes in the body frame), and ``key_qvel`` (its (vx, vy) on those slides);
 * the barrier's rigid shapes (body ``pos``/``quat``; for a box that changes size its
   mass and inertia from the geom, geom ``pos``, ``size``, ``rbound``, ``aabb``);
-* the derived constants: ``mj_setConst`` and :func:`.reparam.set_stat` (``stat``);
-* the timestep rule's rates, from the derived model by the build's own function
+* the derived constants: ``mj_setConst`` and :func:`.reparam.set_stat` (``stat``),
+  where a vehicle or a shape moved;
+* where a vehicle moved, the timestep rule's rates, from the derived model by the build's
+  own function
   (:func:`.build_planar.model_rates`: the mass matrix of a turned vehicle moves in its
   last bits, and with it omega_max), and where they move the contact time constant
   (``geom_solref``, the hard stops' ``jnt_solref``);
@@ -143,11 +145,15 @@ class Reparameteriser3D:
         spec = t.spec.copy()
         qvel = np.zeros(model.nv)
         vehicles = []
+        moved = False  # a vehicle placed or turned: the mass matrix and the rates move
         for slot, pose in zip(t.vehicles, lay.vehicles, strict=True):
             qvel[slot.dof_x] = pose.vx
             qvel[slot.dof_y] = pose.vy
             vehicles.append(replace(slot, x0=pose.x, y0=pose.y, heading0=pose.heading,
                                     vx0=pose.vx, vy0=pose.vy))
+            if (pose.x, pose.y, pose.heading) == (slot.x0, slot.y0, slot.heading0):
+                continue
+            moved = True
             c, s = math.cos(pose.heading), math.sin(pose.heading)
             body = f"{slot.name}/body"
             model.body_pos[slot.body] = [pose.x, pose.y, 0.0]
@@ -161,11 +167,17 @@ class Reparameteriser3D:
                 spec.joint(jname).axis = axis
         model.key_qvel[0] = qvel
         spec.key(KEYFRAME).qvel = [float(x) for x in qvel]
+        reshaped = False  # a barrier shape moved or resized: only the constants move
         for shape, was in zip(lay.shapes, t.layout.shapes, strict=True):
             if shape != was:
                 _place_shape(model, spec, shape)
-        mujoco.mj_setConst(model, self.data)
-        set_stat(model, self.data)
+                reshaped = True
+        if moved or reshaped:
+            mujoco.mj_setConst(model, self.data)
+            set_stat(model, self.data)
+        if not moved:  # the speeds and the barrier's shapes enter no rate
+            return replace(t, scenario=scenario, spec=spec, model=model,
+                           vehicles=tuple(vehicles), layout=lay)
         w_load, w_unload, rate = model_rates(model, t.law_rows, t.tyre_rows)
         omega_max = max(w_load, rate, w_unload / UNLOADING_MARGIN)
         h = choose_timestep(scenario, omega_max, explicit_rate=rate,
