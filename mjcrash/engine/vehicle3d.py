@@ -26,8 +26,15 @@ Bodies and joints (names prefixed ``<veh>/``):
 A cell crushes along its row's normal only (one dof): an oblique contact crushes it by
 its normal component and the cell carries the rest rigidly into the body, like the
 structure behind a skin. Chosen over a second, shear dof per cell: that doubles the
-cells' dofs (the step cost grows with them), and the rounded capsules already let a
-partner slide out of a dent rather than lock in it.
+cells' dofs (the step cost grows with them); the rounded capsules let a partner slide
+over a shallow step. Known limit: a corner that has crushed a groove deeper than the
+capsules into a side meets the next cell's capsule end as a wall across the groove, and
+pushes on it along that cell's row, which no law resists: the outlines interlock (in
+``oblique_low_overlap_56kph`` single contacts carry 8 to 49 kN that way for 35 ms and
+358 kN at once), and whether a glancing impact catches or slides off then depends on
+where the grooves' ends fall, i.e. on the cell width (``analysis/cell_convergence.py``).
+A tangential dof with a ploughing law, or cell ends slanted towards the crush direction,
+would let the partner plough on instead.
 
 Laws (fixed tendons, deflection = coef . qpos): front cells carry their shares of the
 vehicle's front elements (``<veh>/<row><j>/<element>``, the end that was ``barrier`` the
