@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import units
 from ..io import scenefile
-from ..model import ELEMENT_TYPES, PULSE_TYPES, Mass, Scenario
+from ..model import BARRIER_TYPES, ELEMENT_TYPES, PULSE_TYPES, Mass, Scenario
 
 #: units of bare numbers in --vary texts, by dimension (the units of the field)
 CLI_UNITS: Mapping[str, str] = {
@@ -163,6 +163,14 @@ def _targets(d: dict[str, Any], name: str) -> list[tuple[dict[str, Any], str, st
                          f"{hint(key, options)}")
     if parts[0] == "pulse" and len(parts) == 2 and "pulse" in d:
         return [(d["pulse"], parts[1], "pulse")]
+    if parts[0] == "barrier" and len(parts) == 2 and isinstance(d.get("barrier"), dict):
+        table, key = d["barrier"], parts[1]
+        fields = scenefile.FIELDS[BARRIER_TYPES[table["type"]]]
+        numeric = [k for k, f in fields.items() if f.kind == "quantity"]
+        if key not in numeric:
+            raise ValueError(f"parameter {name!r}: no numeric field {key!r} of the "
+                             f"{table['type']} barrier{hint(key, numeric)}")
+        return [(table, key, "barrier")]
     vehicles = _vehicles(d)
     if len(parts) == 3:
         vehicles = [v for v in vehicles if v["name"] == parts[0]]
@@ -200,6 +208,8 @@ def _class_of(table: Mapping[str, Any], what: str) -> type:
         return scenefile.ALL_SCENARIO_TYPES[table["type"]]
     if what == "pulse":
         return PULSE_TYPES[table["type"]]
+    if what == "barrier":
+        return BARRIER_TYPES[table["type"]]
     if "type" in table:
         return ELEMENT_TYPES[table["type"]]
     return Mass
@@ -229,9 +239,11 @@ def apply(scene: Mapping[str, Any], values: Mapping[str, float]) -> dict[str, An
     """A copy of scene dict ``scene`` (:func:`mjcrash.scenefile.to_dict`) with the
     parameters set. Names: a scenario field (``speed``: ``speed_a`` for two vehicles);
     ``OBJECT.FIELD`` for a mass or element field (``VEHICLE.OBJECT.FIELD`` when the name
-    is in several vehicles); ``pulse.FIELD``; ``ELEMENT.scale`` multiplies an element's
-    forces: a crush loading table's forces (and its unloading stiffness, keeping the
-    permanent set), or a linear element's stiffnesses and dampings."""
+    is in several vehicles); ``pulse.FIELD``; ``barrier.FIELD`` (a 3D barrier's numeric
+    field: ``barrier.overlap``, ``barrier.offset``, ``barrier.angle``, ...);
+    ``ELEMENT.scale`` multiplies an element's forces: a crush loading table's forces (and
+    its unloading stiffness, keeping the permanent set), or a linear element's stiffnesses
+    and dampings."""
     d = copy.deepcopy(dict(scene))
     for name, value in values.items():
         for table, key, _what in _targets(d, name):

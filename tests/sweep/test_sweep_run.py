@@ -127,6 +127,35 @@ def test_3d_speed_sweep_rows_equal_run_case_rows() -> None:
                 f"case {case}: {k} = {row[k]!r} from run_chunk, {v!r} from run_case"
 
 
+def test_barrier_fields_are_sweep_parameters() -> None:
+    # barrier.FIELD names a 3D barrier's numeric field, in its usual unit (an overlap a
+    # fraction, or % written after the numbers; an offset mm); a misspelt or non-numeric
+    # field is refused by name; the cases run as one-by-one runs do (the derived models
+    # move the barrier)
+    from mjcrash.sweep.cases import run_case, run_chunk
+
+    so = scenes.load("small_overlap_64kph")
+    assert sweep.parse_vary("barrier.overlap=20:30:5 %", so).values == (0.2, 0.25, 0.3)
+    assert sweep.parse_vary("barrier.overlap=0.2,0.3", so).values == (0.2, 0.3)
+    assert sweep.parse_vary("barrier.offset=-300:300:300",
+                            scenes.load("pole_offset_32kph")).values == (-0.3, 0.0, 0.3)
+    with pytest.raises(ValueError, match="no numeric field 'overlab'.*did you mean 'overlap'"):
+        sweep.parse_vary("barrier.overlab=20:30:5", so)
+    with pytest.raises(ValueError, match="no numeric field 'side'"):
+        sweep.parse_vary("barrier.side=1", so)
+    scene = scenefile.to_dict(so)
+    scene["scenario"]["duration"] = 0.03
+    cases = [{"barrier.overlap": x} for x in (0.2, 0.25, 0.3, 0.35)]
+    rows = run_chunk(scene, cases, 2)
+    for case, row in zip(cases, rows, strict=True):
+        alone = run_case(scene, case)
+        assert row["status"] == "ok", (case, row["error"])
+        for k, v in alone.items():
+            if k != "wall_time":
+                assert row[k] == v or (isinstance(v, float) and np.isnan(v) and np.isnan(row[k])), \
+                    f"case {case}: {k} = {row[k]!r} from run_chunk, {v!r} from run_case"
+
+
 def test_scale_multiplies_the_loading_forces(base) -> None:
     d = sweep.apply(scenefile.to_dict(base), {"front_rails.scale": 2.0})
     rails = next(e for e in d["vehicle"][0]["element"] if e["name"] == "front_rails")
