@@ -63,7 +63,7 @@ from .spec import (
     wire,
 )
 from .timestep import H_RATE_EXPLICIT_PLANAR, choose_timestep, largest_eigenvalues
-from .vehicle3d import TYRE_SLIP, CellSlot, VehicleParts, WheelSlot, add_vehicle
+from .vehicle3d import TYRE_SLIP, CellSlot, VehicleParts, WheelSlot, add_vehicle, yaw_quat
 
 __all__ = ["BuiltModel3D", "CONTACT_IMPEDANCE", "CellSlot", "TYRE_SLIP", "UNLOADING_MARGIN",
            "VehicleSlot", "build3d"]
@@ -149,11 +149,6 @@ def _exact_contacts(xml: str, model: mujoco.MjModel) -> str:
                             ("margin", model.geom_margin[i])):
             el.set(attr, number_text(value))
     return ET.tostring(root, encoding="unicode")
-
-
-def yaw_quat(yaw: float) -> list[float]:
-    """The unit quaternion (w, x, y, z) of a rotation by ``yaw`` (rad) about z."""
-    return [math.cos(0.5 * yaw), 0.0, 0.0, math.sin(0.5 * yaw)]
 
 
 #: a barrier shape of the layout -> (its MJCF template, the body and geom name in it)

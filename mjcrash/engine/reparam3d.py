@@ -49,11 +49,11 @@ from .build_planar import (
     model_rates,
     shape_body,
     timestep_where,
-    yaw_quat,
 )
 from .reparam import set_stat
 from .spec import KEYFRAME
 from .timestep import H_RATE_EXPLICIT_PLANAR, choose_timestep
+from .vehicle3d import yaw_quat
 
 __all__ = ["IMPACT_FIELDS", "Reparameteriser3D"]
 

@@ -64,7 +64,8 @@ from ..model.outline import CAPSULE_RADIUS, Cell
 from ..model.wheel import WheelLump
 from .spec import PendingElement, block_size, box_inertia
 
-__all__ = ["CellSlot", "TYRE_SLIP", "VehicleParts", "WheelSlot", "add_vehicle", "cell_joint"]
+__all__ = ["CellSlot", "TYRE_SLIP", "VehicleParts", "WheelSlot", "add_vehicle", "cell_joint",
+           "yaw_quat"]
 
 #: m/s, sliding speed below which the tyre friction force is proportional to it
 TYRE_SLIP = 0.1
@@ -135,7 +136,8 @@ def cell_joint(vehicle: str, cell: Cell) -> str:
     return f"{vehicle}/{cell.name}"
 
 
-def _quat(yaw: float) -> list[float]:
+def yaw_quat(yaw: float) -> list[float]:
+    """The unit quaternion (w, x, y, z) of a rotation by ``yaw`` (rad) about z."""
     return [math.cos(0.5 * yaw), 0.0, 0.0, math.sin(0.5 * yaw)]
 
 
@@ -158,7 +160,7 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
     name = veh.name
     heading = pose.heading
     root = spec.worldbody.add_body(name=f"{name}/body", pos=[pose.x, pose.y, 0.0],
-                                   quat=_quat(heading))
+                                   quat=yaw_quat(heading))
     c, s = math.cos(heading), math.sin(heading)
     root.add_joint(name=f"{name}/x", type=mujoco.mjtJoint.mjJNT_SLIDE,
                    axis=[c, -s, 0.0])  # world x in the body frame (R^T e_x)

@@ -82,6 +82,20 @@ def same(x, y) -> bool:
     return x == y
 
 
+def assert_same_build(fresh, derived, label: str) -> None:
+    """A derived built model is the fresh build: its MjModel field by field, what its
+    spec compiles to, its MJCF, its MJB and every other slot of the built model."""
+    assert differing_fields(fresh.model, derived.model) == [], label
+    assert differing_fields(fresh.model, derived.spec.compile()) == [], \
+        f"{label}: the derived spec compiles to another model"
+    assert derived.to_xml() == fresh.to_xml(), f"{label}: the MJCF differs"
+    assert derived.to_mjb() == fresh.to_mjb(), f"{label}: the MJB differs"
+    for f in dataclasses.fields(fresh):
+        if f.name not in ("spec", "model"):
+            assert same(getattr(fresh, f.name), getattr(derived, f.name)), \
+                f"{label}: {type(fresh).__name__}.{f.name} differs"
+
+
 def cases(name: str, n: int, seed: int) -> list[dict[str, float]]:
     rng = np.random.default_rng(seed)
     return [{k: float(rng.uniform(lo, hi)) for k, (lo, hi) in SWEEPS[name].items()}
@@ -100,18 +114,9 @@ def test_reparameterised_model_equals_a_fresh_build(name: str) -> None:
     assert rep is not None
     for values in cases(name, 3, seed=len(name)):
         sc = scenario(name, values)
-        fresh, derived = build(sc), rep(sc)
+        derived = rep(sc)
         assert derived.model is not template.model
-        assert differing_fields(fresh.model, derived.model) == [], (name, values)
-        assert differing_fields(fresh.model, derived.spec.compile()) == [], \
-            f"{name} {values}: the derived spec compiles to another model"
-        assert derived.to_xml() == fresh.to_xml(), f"{name} {values}: the MJCF differs"
-        assert derived.to_mjb() == fresh.to_mjb(), f"{name} {values}: the MJB differs"
-        for f in dataclasses.fields(fresh):
-            if f.name in ("spec", "model"):
-                continue
-            assert same(getattr(fresh, f.name), getattr(derived, f.name)), \
-                f"{name} {values}: Built.{f.name} differs"
+        assert_same_build(build(sc), derived, f"{name} {values}")
     assert differing_fields(template.model, build(scenes.load(name)).model) == [], \
         f"{name}: deriving cases changed the template's model"
 

@@ -18,7 +18,7 @@ from mjcrash.engine import CaseBuilder, Reparameteriser3D, build, rebuild_like, 
 from mjcrash.io import scenefile
 from mjcrash.sweep.spec import apply
 
-from .test_reparam import differing_fields, same
+from .test_reparam import assert_same_build, differing_fields
 
 #: scene -> {field: (low, high)} of the random impact variants (SI; ``barrier.X`` a field
 #: of the scene's barrier): a rigid wall (its length follows the speed), a turned wall,
@@ -67,18 +67,8 @@ def test_impact_variant_equals_a_fresh_build(name: str) -> None:
         sc = variant(name, values)
         derived = rep.derive(sc)
         assert derived is not None, f"{name} {values}: an impact variant was not derived"
-        fresh = build(sc)
         assert derived.model is not template.model
-        assert differing_fields(fresh.model, derived.model) == [], (name, values)
-        assert differing_fields(fresh.model, derived.spec.compile()) == [], \
-            f"{name} {values}: the derived spec compiles to another model"
-        assert derived.to_xml() == fresh.to_xml(), f"{name} {values}: the MJCF differs"
-        assert derived.to_mjb() == fresh.to_mjb(), f"{name} {values}: the MJB differs"
-        for f in dataclasses.fields(fresh):
-            if f.name in ("spec", "model"):
-                continue
-            assert same(getattr(fresh, f.name), getattr(derived, f.name)), \
-                f"{name} {values}: BuiltModel3D.{f.name} differs"
+        assert_same_build(build(sc), derived, f"{name} {values}")
     assert differing_fields(template.model, build(scenes.load(name)).model) == [], \
         f"{name}: deriving cases changed the template's model"
 

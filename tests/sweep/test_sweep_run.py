@@ -26,6 +26,21 @@ def _rows(folder) -> dict[str, dict]:
     return {r["case"]: r for r in t}
 
 
+def assert_rows_equal_run_case(scene, cases, rows) -> None:
+    """Each row of a run_chunk equals run_case's row of its case (a fresh build, one
+    reduction, its metrics alone), column for column but the wall time."""
+    from mjcrash.sweep.cases import run_case
+
+    for case, row in zip(cases, rows, strict=True):
+        alone = run_case(scene, case)
+        assert row.keys() == alone.keys(), case
+        for k, v in alone.items():
+            if k == "wall_time":
+                continue
+            assert row[k] == v or (isinstance(v, float) and np.isnan(v) and np.isnan(row[k])), \
+                f"case {case}: {k} = {row[k]!r} from run_chunk, {v!r} from run_case"
+
+
 def test_parse_vary_grammar(base) -> None:
     p = sweep.parse_vary("speed=40:64:4", base)
     assert p.values == pytest.approx(tuple(v * KPH for v in range(40, 65, 4)))
@@ -86,7 +101,7 @@ def test_run_chunk_rows_equal_run_case_rows(base) -> None:
     # the reference: run_case (a fresh build, one reduction, metrics alone); run_chunk
     # derives the models, rolls out in background batches and filters the metrics of
     # 14 cases together; a failing case (a scale <= 0) stays an error row in its place
-    from mjcrash.sweep.cases import run_case, run_chunk
+    from mjcrash.sweep.cases import run_chunk
 
     rng = np.random.default_rng(3)
     cases = [{"speed": float(rng.uniform(40, 64)) * KPH,
@@ -95,36 +110,22 @@ def test_run_chunk_rows_equal_run_case_rows(base) -> None:
     cases[5]["front_rails.scale"] = -1.0
     scene = scenefile.to_dict(base)
     rows = run_chunk(scene, cases, 2)
-    for case, row in zip(cases, rows, strict=True):
-        alone = run_case(scene, case)
-        assert row.keys() == alone.keys(), case
-        for k, v in alone.items():
-            if k == "wall_time":
-                continue
-            assert row[k] == v or (isinstance(v, float) and np.isnan(v) and np.isnan(row[k])), \
-                f"case {case}: {k} = {row[k]!r} from run_chunk, {v!r} from run_case"
+    assert_rows_equal_run_case(scene, cases, rows)
     assert rows[5]["status"] == "error" and "scale must be > 0" in rows[5]["error"]
 
 
 def test_3d_speed_sweep_rows_equal_run_case_rows() -> None:
     # 3D cases run one per thread, each thread deriving its speed-only variants from the
     # first case it built (engine.CaseBuilder); the reference builds every case afresh
-    from mjcrash.sweep.cases import run_case, run_chunk
+    from mjcrash.sweep.cases import run_chunk
 
     scene = scenefile.to_dict(scenes.load("wall_3d_56kph"))
     scene["scenario"]["duration"] = 0.04
     cases = [{"speed": s * KPH} for s in (40.0, 47.0, 52.0, 61.0)]
     cases.append({"speed": 50 * KPH, "contact_friction": 0.2})  # built in full
     rows = run_chunk(scene, cases, 2)
-    for case, row in zip(cases, rows, strict=True):
-        alone = run_case(scene, case)
-        assert row["status"] == "ok", (case, row["error"])
-        assert row.keys() == alone.keys(), case
-        for k, v in alone.items():
-            if k == "wall_time":
-                continue
-            assert row[k] == v or (isinstance(v, float) and np.isnan(v) and np.isnan(row[k])), \
-                f"case {case}: {k} = {row[k]!r} from run_chunk, {v!r} from run_case"
+    assert all(row["status"] == "ok" for row in rows), [row["error"] for row in rows]
+    assert_rows_equal_run_case(scene, cases, rows)
 
 
 def test_barrier_fields_are_sweep_parameters() -> None:
@@ -132,7 +133,7 @@ def test_barrier_fields_are_sweep_parameters() -> None:
     # fraction, or % written after the numbers; an offset mm); a misspelt or non-numeric
     # field is refused by name; the cases run as one-by-one runs do (the derived models
     # move the barrier)
-    from mjcrash.sweep.cases import run_case, run_chunk
+    from mjcrash.sweep.cases import run_chunk
 
     so = scenes.load("small_overlap_64kph")
     assert sweep.parse_vary("barrier.overlap=20:30:5 %", so).values == (0.2, 0.25, 0.3)
@@ -147,13 +148,8 @@ def test_barrier_fields_are_sweep_parameters() -> None:
     scene["scenario"]["duration"] = 0.03
     cases = [{"barrier.overlap": x} for x in (0.2, 0.25, 0.3, 0.35)]
     rows = run_chunk(scene, cases, 2)
-    for case, row in zip(cases, rows, strict=True):
-        alone = run_case(scene, case)
-        assert row["status"] == "ok", (case, row["error"])
-        for k, v in alone.items():
-            if k != "wall_time":
-                assert row[k] == v or (isinstance(v, float) and np.isnan(v) and np.isnan(row[k])), \
-                    f"case {case}: {k} = {row[k]!r} from run_chunk, {v!r} from run_case"
+    assert all(row["status"] == "ok" for row in rows), [row["error"] for row in rows]
+    assert_rows_equal_run_case(scene, cases, rows)
 
 
 def test_scale_multiplies_the_loading_forces(base) -> None:
