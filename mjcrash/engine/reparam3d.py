@@ -101,22 +101,29 @@ class Reparameteriser3D:
         """True when ``scenario`` differs from the template's only in its impact (the
         fields of :data:`IMPACT_FIELDS` and :data:`BARRIER_FIELDS`) and its layout keeps
         the template's vehicles, faces and shapes' kinds (a pole of the same size)."""
+        return self._matching_layout(scenario) is not None
+
+    def _matching_layout(self, scenario: Scenario) -> Layout | None:
+        """The layout of ``scenario`` where it :meth:`matches`, else None."""
         tmpl = self.template.scenario
         if type(scenario) is not type(tmpl):
-            return False
+            return None
         changes = {n: getattr(tmpl, n) for n in self.impact_fields}
         if isinstance(tmpl, BarrierImpact3D):
             b, tb = scenario.barrier, tmpl.barrier  # type: ignore[attr-defined]
             if type(b) is not type(tb):
-                return False
+                return None
             movable = BARRIER_FIELDS.get(type(tb), ())
             changes["barrier"] = replace(b, **{n: getattr(tb, n) for n in movable}) \
                 if movable else b
         try:
             same_impact = replace(scenario, **changes)
         except ValueError:  # the mixed fields do not make a valid scenario
-            return False
-        return same_impact == tmpl and self._layout_compatible(layout(scenario))
+            return None
+        if same_impact != tmpl:
+            return None
+        lay = layout(scenario)
+        return lay if self._layout_compatible(lay) else None
 
     def _layout_compatible(self, lay: Layout) -> bool:
         old = self.template.layout
@@ -137,10 +144,10 @@ class Reparameteriser3D:
     def derive(self, scenario: Scenario) -> BuiltModel3D | None:
         """The derived built model of ``scenario``, or None where it must be built in
         full (it does not match, or its rates give another timestep)."""
-        if not self.matches(scenario):
+        lay = self._matching_layout(scenario)
+        if lay is None:
             return None
         t = self.template
-        lay = layout(scenario)
         model = copy.copy(t.model)
         spec = t.spec.copy()
         qvel = np.zeros(model.nv)

@@ -96,9 +96,12 @@ def assert_same_build(fresh, derived, label: str) -> None:
                 f"{label}: {type(fresh).__name__}.{f.name} differs"
 
 
-def cases(name: str, n: int, seed: int) -> list[dict[str, float]]:
+def cases(name: str, n: int, seed: int,
+          table: dict[str, dict[str, tuple[float, float]]] = SWEEPS) -> list[dict[str, float]]:
+    """n random cases of scene ``name``: each parameter of ``table[name]`` drawn uniformly
+    in its (low, high)."""
     rng = np.random.default_rng(seed)
-    return [{k: float(rng.uniform(lo, hi)) for k, (lo, hi) in SWEEPS[name].items()}
+    return [{k: float(rng.uniform(lo, hi)) for k, (lo, hi) in table[name].items()}
             for _ in range(n)]
 
 

@@ -15,10 +15,8 @@ import pytest
 
 from mjcrash import scenes
 from mjcrash.engine import CaseBuilder, Reparameteriser3D, build, rebuild_like, run
-from mjcrash.io import scenefile
-from mjcrash.sweep.spec import apply
 
-from .test_reparam import assert_same_build, differing_fields
+from .test_reparam import assert_same_build, cases, differing_fields, scenario
 
 #: scene -> {field: (low, high)} of the random impact variants (SI; ``barrier.X`` a field
 #: of the scene's barrier): a rigid wall (its length follows the speed), a turned wall,
@@ -37,12 +35,6 @@ IMPACTS: dict[str, dict[str, tuple[float, float]]] = {
 }
 
 
-def scenario(name: str, values: dict[str, float]):
-    """A sweep case of a built-in scene (the sweep's own parameter names)."""
-    return scenefile.from_dict(apply(scenefile.to_dict(scenes.load(name)), values),
-                               source="test case")
-
-
 def variant(name: str, values: dict[str, float]):
     sc = scenes.load(name)
     top = {k: v for k, v in values.items() if not k.startswith("barrier.")}
@@ -52,18 +44,12 @@ def variant(name: str, values: dict[str, float]):
     return dataclasses.replace(sc, **top)
 
 
-def cases(name: str, n: int, seed: int) -> list[dict[str, float]]:
-    rng = np.random.default_rng(seed)
-    return [{k: float(rng.uniform(lo, hi)) for k, (lo, hi) in IMPACTS[name].items()}
-            for _ in range(n)]
-
-
 @pytest.mark.parametrize("name", sorted(IMPACTS))
 def test_impact_variant_equals_a_fresh_build(name: str) -> None:
     template = build(scenes.load(name))
     rep = Reparameteriser3D.of(template)
     assert rep is not None
-    for values in cases(name, 2, seed=len(name)):
+    for values in cases(name, 2, seed=len(name), table=IMPACTS):
         sc = variant(name, values)
         derived = rep.derive(sc)
         assert derived is not None, f"{name} {values}: an impact variant was not derived"
