@@ -8,7 +8,9 @@ It prints a table and writes the same as markdown to ``analysis/report/bench_3d.
 
 The target: a 200 ms car-to-car run (``car_to_car_offset_50kph``: two cars of 134 cells
 each) at most 0.5 s. Scenes: that one and ``rear_end_50kph`` (car to car),
-``small_overlap_64kph``, ``side_pole_32kph`` and ``wall_3d_56kph`` (one car). For each,
+``oblique_low_overlap_56kph`` (car to car with groove flanks, and again without them:
+the flanks' cost), ``small_overlap_64kph``, ``side_pole_32kph`` and ``wall_3d_56kph``
+(one car). For each,
 with the timestep mjcrash chooses and N = nsteps(built) steps, medians over REPEATS
 interleaved rounds of:
 
@@ -40,6 +42,7 @@ import statistics  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 from collections.abc import Callable  # noqa: E402
+from dataclasses import replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import mujoco  # noqa: E402
@@ -58,7 +61,10 @@ from mjcrash.engine import (  # noqa: E402
 )
 
 TARGET = "car_to_car_offset_50kph"
-SCENES = (TARGET, "rear_end_50kph", "small_overlap_64kph", "side_pole_32kph", "wall_3d_56kph")
+SCENES = (TARGET, "rear_end_50kph", "oblique_low_overlap_56kph", "small_overlap_64kph",
+          "side_pole_32kph", "wall_3d_56kph")
+#: a scene with groove flanks, run again without them: what the flanks cost
+FLANKED = "oblique_low_overlap_56kph"
 REPEATS = 5
 LIMIT_S = 0.5  # a 200 ms car-to-car run must take at most this
 
@@ -79,12 +85,28 @@ def cpu(fn: Callable[[], object]) -> float:
     return time.process_time() - t0
 
 
+def without_flanks(sc):
+    """The two-vehicle scene with its vehicles' groove flanks off."""
+    def off(v):
+        return replace(v, outline=replace(v.outline, flank_slope=0.0))
+    return replace(sc, vehicle_a=off(sc.vehicle_a), vehicle_b=off(sc.vehicle_b))
+
+
+def cases() -> list[tuple[str, object]]:
+    """(label, scenario) of every row."""
+    out: list[tuple[str, object]] = []
+    for name in SCENES:
+        out.append((name, scenes.load(name)))
+        if name == FLANKED:
+            out.append((f"{name}, no flanks", without_flanks(scenes.load(name))))
+    return out
+
+
 def main() -> int:
     started = time.perf_counter()
     load0 = os.getloadavg()
     rows = []
-    for name in SCENES:
-        sc = scenes.load(name)
+    for name, sc in cases():
         built = build(sc)
         assert isinstance(built, BuiltModel3D)
         n = built.nsteps
@@ -106,7 +128,7 @@ def main() -> int:
                 times[k].append(cpu(measures[k]))
         med = {k: statistics.median(v) for k, v in times.items()}
         rows.append((name, sc.duration, built.timestep, n, built.model.nv, built.model.nu,
-                     cells, med))
+                     cells, built.model.ngeom, med))
     total = time.perf_counter() - started
     load1 = os.getloadavg()
 
@@ -124,18 +146,20 @@ def main() -> int:
         f"- shared machine: load average {load0[0]:.1f} at the start, {load1[0]:.1f} at the "
         f"end (on {os.cpu_count()} cores); total wall time {total:.1f} s",
         "",
-        "| scene | duration | timestep | steps N | nv | actuators | cells | build s | run s "
+        "| scene | duration | timestep | steps N | nv | actuators | cells | geoms | build s "
+        "| run s "
         "| simulate s | rollout s | step us/step | bare us/step | step / bare | run / bare "
         "| run <= 0.5 s |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     ok = True
-    for name, dur, h, n, nv, nu, cells, med in rows:
+    for name, dur, h, n, nv, nu, cells, ngeom, med in rows:
         target = name == TARGET
         passed = med["run"] <= LIMIT_S * dur / 0.2
         ok &= passed or not target
         lines.append(
             f"| {name} | {dur * 1e3:.0f} ms | {h * 1e6:.0f} us | {n} | {nv} | {nu} | {cells} | "
+            f"{ngeom} | "
             f"{med['build']:.3f} | {med['run']:.3f} | {med['simulate']:.3f} | "
             f"{med['rollout']:.3f} | {1e6 * med['step'] / n:.0f} | {1e6 * med['bare'] / n:.0f} | "
             f"{med['step'] / med['bare']:.2f} | {med['run'] / med['bare']:.2f} | "

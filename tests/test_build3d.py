@@ -171,8 +171,9 @@ def test_vehicle_to_vehicle_groups_and_frictionless_contact() -> None:
     m = built.model
     va, vb = built.vehicles
     ga, gb = [c.geom for c in va.cells], [c.geom for c in vb.cells]
-    assert (m.geom_contype[ga] == 1).all() and (m.geom_conaffinity[ga] == 2).all()
-    assert (m.geom_contype[gb] == 2).all() and (m.geom_conaffinity[gb] == 1).all()
+    # a's cells meet b's cells (bit 2) and flanks (bit 8), b's a's (bits 1 and 4)
+    assert (m.geom_contype[ga] == 1).all() and (m.geom_conaffinity[ga] == 2 | 8).all()
+    assert (m.geom_contype[gb] == 2).all() and (m.geom_conaffinity[gb] == 1 | 4).all()
     assert (m.geom_condim[ga + gb] == 1).all(), "frictionless contact: normal only"
     key = m.key_qvel[0]
     assert key[vb.dof_x] == pytest.approx(4.0 * math.cos(2.8))

@@ -251,6 +251,7 @@ class _Builder:
         solref = [tau, CONTACT_DAMPRATIO]
         solimp = [CONTACT_IMPEDANCE, CONTACT_IMPEDANCE, 0.001, 0.5, 2.0]
         geoms = [c["joint"] for v in self.vehicles for c in v.cells + v.wheels] + \
+            [g for v in self.vehicles for c in v.cells for g in c["flanks"]] + \
             self.partner_geoms
         for gname in geoms:
             g = self.spec.geom(gname)

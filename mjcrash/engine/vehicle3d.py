@@ -28,13 +28,27 @@ its normal component and the cell carries the rest rigidly into the body, like t
 structure behind a skin. Chosen over a second, shear dof per cell: that doubles the
 cells' dofs (the step cost grows with them); the rounded capsules let a partner slide
 over a shallow step. Known limit: a corner that has crushed a groove deeper than the
-capsules into a side meets the next cell's capsule end as a wall across the groove, and
-pushes on it along that cell's row, which no law resists: the outlines interlock (in
-``oblique_low_overlap_56kph`` single contacts carry 8 to 49 kN that way for 35 ms and
-358 kN at once), and whether a glancing impact catches or slides off then depends on
-where the grooves' ends fall, i.e. on the cell width (``analysis/cell_convergence.py``).
-A tangential dof with a ploughing law, or cell ends slanted towards the crush direction,
-would let the partner plough on instead.
+capsules meets the next cell's capsule end as a wall across the groove, and pushes on
+it along that cell's row, which no law resists: the outlines interlock (in
+``oblique_low_overlap_56kph`` without flanks single contacts carry 8 to 49 kN that way
+for 35 ms and 358 kN at once), and whether a glancing impact catches or slides off then
+depends on where the grooves' ends fall, i.e. on the cell width.
+
+Groove flanks (``Outline.flank_slope`` > 0; off by default): each front and rear cell
+carries, at each end it shares with a neighbour, a capsule (``<row><j>/flank_lo``,
+``flank_hi``) from one radius below its capsule's axis end inward by ``flank_depth``,
+leaning ``flank_slope`` (run over depth) into the neighbour's column. A corner in the
+neighbour's groove then meets a face that leans back over it, and its push along the
+row crushes this cell (by ``flank_slope`` of its travel along the row) instead of
+meeting a wall: it ploughs on, and the row's crush laws, not a rigid catch, set the
+force along the row. A flank meets the partner's cells and shapes, never the partner's
+flanks (contype bits 4 and 8). Why only the front and rear rows: a side cell's flanks
+would reach inward across the front and rear crush zones, where the front and rear
+cells crush lengthwise and would meet them. Why off by default: a flank that the
+partner reaches drags the neighbour in with it, so a pole's notch widens by about a
+cell each side (the centred 254 mm pole of tests/test_simulate3d.py, 97 mm cells:
+484 mm at slope 0.25, 291 mm without flanks, where the issue's check allows the
+diameter plus two cells, 448 mm), and the extra geoms cost collision time.
 
 Laws (fixed tendons, deflection = coef . qpos): front cells carry their shares of the
 vehicle's front elements (``<veh>/<row><j>/<element>``, the end that was ``barrier`` the
@@ -71,6 +85,8 @@ __all__ = ["CellSlot", "TYRE_SLIP", "VehicleParts", "WheelSlot", "add_vehicle", 
 TYRE_SLIP = 0.1
 #: a cell capsule's axis stops this many radii short of the cell's edges
 INSET = 0.5
+#: the rows whose cells carry groove flanks (see the module docstring)
+FLANK_ROWS = ("front", "rear")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -211,14 +227,15 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
         lo = -0.5 * cell.width + (r if lo_end else INSET * r)
         hi = 0.5 * cell.width - (r if hi_end else INSET * r)
         kw = dict(name=jname, material="interface", group=0, contype=group,
-                  conaffinity=other)
+                  conaffinity=other | 4 * other)
         if hi - lo > 1e-9:
             body.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0.0, 0.0],
                           fromto=[lo * tx, lo * ty, 0.0, hi * tx, hi * ty, 0.0], **kw)
         else:
             body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[r, 0.0, 0.0],
                           pos=[0.5 * (lo + hi) * tx, 0.5 * (lo + hi) * ty, 0.0], **kw)
-        cells.append(dict(cell=cell, joint=jname, anchor=anchor, axis=(-nx, -ny),
+        flanks = _flanks(body, veh, cell, row, (lo, hi), (lo_end, hi_end), r, group, other)
+        cells.append(dict(cell=cell, joint=jname, anchor=anchor, axis=(-nx, -ny), flanks=flanks,
                           carrier=cell_joint(name, veh.cell(cell.carrier)) if cell.carrier
                           else "", mass=cell.mass, izz=inertia[2]))
         moment += cell.mass * np.array(anchor)
@@ -235,7 +252,7 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
         r, half = 0.5 * w.width, w.radius - 0.5 * w.width
         body.add_geom(name=jname, type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0.0, 0.0],
                       fromto=[-half, 0.0, 0.0, half, 0.0, 0.0], material="rigid", group=0,
-                      contype=group, conaffinity=other)
+                      contype=group, conaffinity=other | 4 * other)
         wheels.append(dict(wheel=w, joint=jname, anchor=w.centre, axis=(-1.0, 0.0),
                            mass=w.mass, izz=inertia[2]))
         moment += w.mass * np.array(w.centre)
@@ -260,6 +277,44 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
     return VehicleParts(name=name, vehicle=veh, pose=pose, body_mass=mb,
                         body_com=(float(com[0]), float(com[1])), body_izz=izz,
                         riders=riders, cells=cells, tyres=tyres, wheels=wheels)
+
+
+def _flanks(body: mujoco.MjsBody, veh: Vehicle3D, cell: Cell, row: list[Cell],
+            axis_ends: tuple[float, float], row_ends: tuple[bool, bool], r: float,
+            group: int, other: int) -> list[str]:
+    """Add a cell's groove flanks (capsules from one radius below its capsule's axis
+    ends, inward by the outline's ``flank_depth`` and leaning ``flank_slope`` into the
+    neighbour's column, shortened to stay two radii inside the row's ends); return
+    their geom names. Only at ends shared with a neighbour, only in FLANK_ROWS."""
+    slope, reach = veh.outline.flank_slope, veh.outline.flank_depth
+    if slope <= 0.0 or cell.row not in FLANK_ROWS:
+        return []
+    nx, ny = cell.normal
+    tx, ty = cell.tangent
+    along = [c.centre[0] * tx + c.centre[1] * ty for c in row]
+    here = cell.centre[0] * tx + cell.centre[1] * ty
+    row_lo = min(a - 0.5 * c.width for a, c in zip(along, row, strict=True))
+    row_hi = max(a + 0.5 * c.width for a, c in zip(along, row, strict=True))
+    names = []
+    for end, at, lean, row_end in (("lo", axis_ends[0], -1.0, row_ends[0]),
+                                   ("hi", axis_ends[1], 1.0, row_ends[1])):
+        if row_end:
+            continue
+        room = here + at - row_lo if lean < 0.0 else row_hi - here - at
+        depth = min(reach, (room - 2.0 * r) / slope)
+        if depth <= r:
+            continue
+        x0, y0 = at * tx - r * nx, at * ty - r * ny
+        x1 = x0 - depth * nx + lean * slope * depth * tx
+        y1 = y0 - depth * ny + lean * slope * depth * ty
+        name = f"{body.name}/flank_{end}"
+        # a flank meets the partner's cells and shapes, never the partner's flanks
+        # (bits 4 and 8: the flanks of groups 1 and 2)
+        body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0.0, 0.0],
+                      fromto=[x0, y0, 0.0, x1, y1, 0.0], material="interface", group=0,
+                      contype=4 * group, conaffinity=other)
+        names.append(name)
+    return names
 
 
 def _tyres(spec: mujoco.MjSpec, root: mujoco.MjsBody, veh: Vehicle3D, mu: float) -> list[dict]:

@@ -117,6 +117,12 @@ class Outline:
             the cabin's stretch of the side).
         fender_factor: stiffness factor of the side cells in the crush zones (fenders,
             rear quarters) against the cabin's mean.
+        flank_slope: the lean (run over depth, 0 to 1) of the groove flanks that the
+            front and rear cells carry at the ends they share with a neighbour
+            (:mod:`mjcrash.engine.vehicle3d`); 0 (the default): none. A corner that has
+            crushed a groove then ploughs on along the row, crushing the next cells,
+            where without flanks it meets the next cell's end as a wall.
+        flank_depth: m, how deep below the outline the flanks reach.
     """
 
     cell_width: float = field(default=0.1, metadata=quantity("length"))
@@ -137,6 +143,8 @@ class Outline:
     pillar_width: float = field(default=0.2, metadata=quantity("length"))
     b_pillar: float | None = field(default=None, metadata=quantity("length"))
     fender_factor: float = field(default=0.2, metadata=quantity("dimensionless"))
+    flank_slope: float = field(default=0.0, metadata=quantity("dimensionless"))
+    flank_depth: float = field(default=0.3, metadata=quantity("length"))
 
     def __post_init__(self) -> None:
         o = "Outline"
@@ -180,6 +188,11 @@ class Outline:
                            _positive(o, "pillar_width", self.pillar_width))
         object.__setattr__(self, "fender_factor",
                            _positive(o, "fender_factor", self.fender_factor))
+        slope = _nonnegative(o, "flank_slope", self.flank_slope)
+        if slope > 1.0:
+            _fail(o, "flank_slope", slope, "must be <= 1 (a flank leans at most 45 deg)")
+        object.__setattr__(self, "flank_slope", slope)
+        object.__setattr__(self, "flank_depth", _positive(o, "flank_depth", self.flank_depth))
 
     def side_stiffness(self) -> Crash3Stiffness:
         """CRASH3 A, B of the sides (given, or the class medians)."""
