@@ -45,7 +45,7 @@ def _vehicle_lines(v) -> list[str]:
             f"{show(v.delta_v_y, 'velocity')}, PDOF {pdof}",
             f"    yaw at the end {show(v.yaw_end, 'angle')}, peak yaw rate "
             f"{show(v.peak_yaw_rate, 'angular_velocity')} at {show(v.peak_yaw_rate_time, 'time')}",
-            f"    crush profile (right to left) {profile} mm; residual {residual} mm",
+            f"    crush profile (left to right) {profile} mm; residual {residual} mm",
             f"    end: x {show(v.final_x, 'position')}, y {show(v.final_y, 'position')}, "
             f"heading {show(v.final_heading, 'angle')}",
         ]

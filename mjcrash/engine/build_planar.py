@@ -8,12 +8,15 @@ face strips ``barrier/face<j>`` slide along +x into the block, each on its share
 face law.
 
 Contact: by contype/conaffinity, no explicit pairs. The first vehicle's cells (and front
-wheel lumps, :mod:`mjcrash.model.wheel`) are contype 1 / conaffinity 2, the second
-vehicle's (or the barrier's shapes and face strips) contype 2 / conaffinity 1, so a body
-meets only the other side's geoms, never its own; the ground and the riders' boxes
-collide with nothing. Every colliding geom carries the contact friction (condim 3 with
-MuJoCo's elliptic cone, Coulomb's circle; condim 1 when frictionless), so a glancing
-impact slides or sticks as Coulomb's law in the contact says. MuJoCo contact is a
+wheel lumps, :mod:`mjcrash.model.wheel`) are contype 1 / conaffinity 2 | 8, the second
+vehicle's contype 2 / conaffinity 1 | 4 (the barrier's shapes and face strips contype 2
+/ conaffinity 1), and a vehicle's groove flanks (:mod:`mjcrash.engine.vehicle3d`)
+contype 4 (first) or 8 (second) / conaffinity the partner's cells' bit, so a body meets
+only the other side's geoms, never its own, and flanks never meet flanks; the ground
+and the riders' boxes collide with nothing. Every colliding geom carries the contact
+friction (condim 3 with MuJoCo's elliptic cone, Coulomb's circle; condim 1 when
+frictionless), so a glancing impact slides or sticks as Coulomb's law in the contact
+says. MuJoCo contact is a
 near-rigid barrier here, not a crush spring: solref = (tau, 1) is mass-scaled
 (critically damped, time constant tau), solimp = (0.995, 0.995, 0.001), so a cell's
 penetration under a force F is about 0.005 tau^2 F / m_cell (a fraction of a

@@ -8,7 +8,7 @@ accelerations and forces as MuJoCo evaluated them at the start of the step.
 right, z down, so a yaw angle or rate is positive when the nose turns right (clockwise
 seen from above) and a moment about z likewise. World positions (``px``, ``py``,
 ``heading``) are in the scene's frame (x, y to the left, counter-clockwise), the frame
-of the inputs and of :func:`mjcrash.layout3d.layout`, for drawing.
+of the inputs and of :func:`mjcrash.model.layout.layout`, for drawing.
 
 Channels (SI, rad) added to the 1-D ones:
 

@@ -48,7 +48,10 @@ cells crush lengthwise and would meet them. Why off by default: a flank that the
 partner reaches drags the neighbour in with it, so a pole's notch widens by about a
 cell each side (the centred 254 mm pole of tests/test_simulate3d.py, 97 mm cells:
 484 mm at slope 0.25, 291 mm without flanks, where the issue's check allows the
-diameter plus two cells, 448 mm), and the extra geoms cost collision time.
+diameter plus two cells, 448 mm). Their cost: more geoms for the broadphase (425
+against 281 in ``oblique_low_overlap_56kph``), yet that scene runs faster with them
+than without, its contacts fewer and lighter once nothing catches
+(``analysis/bench_3d.py``).
 
 Laws (fixed tendons, deflection = coef . qpos): front cells carry their shares of the
 vehicle's front elements (``<veh>/<row><j>/<element>``, the end that was ``barrier`` the

@@ -25,7 +25,7 @@ counter-clockwise (the outputs of a run are in SAE J211 axes, see
 relative to the body (m, >= 0). Partners (:class:`RigidWall`, :class:`OffsetBarrier`,
 :class:`DeformableBarrier`, :class:`Pole`, or a second vehicle in
 :class:`VehicleImpact3D`) are placed so that the first contact is at t = 0;
-:func:`mjcrash.layout3d.layout` gives that initial geometry.
+:func:`mjcrash.model.layout.layout` gives that initial geometry.
 
 This module imports no MuJoCo; trimesh is imported only to compute a yaw inertia
 from an outline.

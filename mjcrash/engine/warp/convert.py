@@ -81,7 +81,7 @@ def user_model(built: BuiltModel, *, constraints: bool = False) -> UserModel:
     """Convert a built 1-D model (see the module docstring).
 
     constraints: also convert a model with contact or constraints (a 3D model,
-    :class:`mjcrash.build3d.BuiltModel3D`), which the engine's recorder does not run
+    :class:`mjcrash.engine.build_planar.BuiltModel3D`), which the engine's recorder does not run
     yet; ``analysis/warp_3d_check.py`` steps such models to compare MJWarp's contact
     with MuJoCo's.
 
