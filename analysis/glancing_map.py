@@ -9,9 +9,14 @@ b overlapping a given share of a's width on a's left and turned by a given angle
 its path leaves a's (b's heading 180 deg - angle). For each case: the engagement, the
 share of the closing speed along a's axis that the impact removes (1: the fronts lock
 and stop, above 1 with rebound, near 0: the cars slide past each other), both cars'
-delta-V and the deepest crush. Writes ``analysis/report/glancing_map.md`` (the table)
-and ``analysis/report/glancing_map.png`` (the engagement map and the striker's delta-V
-over overlap, one line per angle). tests/test_impact3d.py checks three points of it.
+delta-V and the deepest crush. Every case runs twice: as the cars are (no groove
+flanks, the model's default) and with groove flanks on their front and rear rows
+(``Outline.flank_slope`` = FLANK_SLOPE, :mod:`mjcrash.engine.vehicle3d`), which let a
+corner plough along a row where without them it catches on the next cell's end.
+Writes ``analysis/report/glancing_map.md`` (the table) and
+``analysis/report/glancing_map.png`` (both engagement maps and the striker's delta-V
+over overlap, one line per angle). tests/test_impact3d.py checks three points of the
+map without flanks, tests/engine/test_flanks.py the oblique scene with them.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import math  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
+from dataclasses import replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import matplotlib  # noqa: E402
@@ -39,6 +45,8 @@ from mjcrash.model import VehicleImpact3D  # noqa: E402
 OVERLAPS = (0.05, 0.10, 0.20, 0.30, 0.40, 0.50)
 ANGLES = (0.0, 5.0, 10.0, 15.0, 20.0, 30.0)
 SPEED = 56 / 3.6
+#: the groove flanks' slope of the second map (oblique_low_overlap_56kph's)
+FLANK_SLOPE = 0.25
 
 
 def world(r, name: str, k: int) -> np.ndarray:
@@ -47,9 +55,14 @@ def world(r, name: str, k: int) -> np.ndarray:
     return np.array([vx * c + vy * s, vx * s - vy * c])
 
 
-def case(overlap: float, angle_deg: float) -> dict:
+def flanked(v, slope: float):
+    return replace(v, outline=replace(v.outline, flank_slope=slope))
+
+
+def case(overlap: float, angle_deg: float, slope: float) -> dict:
     base = scenes.load("car_to_car_offset_50kph")
-    sc = VehicleImpact3D(vehicle_a=base.vehicle_a, vehicle_b=base.vehicle_b, speed_a=SPEED,
+    sc = VehicleImpact3D(vehicle_a=flanked(base.vehicle_a, slope),
+                         vehicle_b=flanked(base.vehicle_b, slope), speed_a=SPEED,
                          speed_b=SPEED, impact_angle=-math.radians(angle_deg), overlap=overlap,
                          duration=0.12, ground_friction=0.7, contact_friction=0.3)
     r = simulate(sc)
@@ -57,61 +70,75 @@ def case(overlap: float, angle_deg: float) -> dict:
     a, b = m.vehicles
     rel0 = world(r, "car", 0)[0] - world(r, "other", 0)[0]
     rel1 = world(r, "car", -1)[0] - world(r, "other", -1)[0]
-    return dict(overlap=overlap, angle=angle_deg, engagement=1.0 - rel1 / rel0,
+    return dict(overlap=overlap, angle=angle_deg, slope=slope, engagement=1.0 - rel1 / rel0,
                 dv_a=a.delta_v_resultant, dv_b=b.delta_v_resultant,
                 crush_a=a.max_cell_crush, crush_b=b.max_cell_crush,
                 separation=a.separation_time, yaw_a=math.degrees(a.yaw_end))
 
 
-def main() -> int:
-    started = time.perf_counter()
-    rows = [case(o, g) for g in ANGLES for o in OVERLAPS]
+def engagement_map(ax, rows: list[dict], title: str, vmax: float):
     grid = np.array([[next(x["engagement"] for x in rows if x["overlap"] == o and x["angle"] == g)
                       for o in OVERLAPS] for g in ANGLES])
-    out = Path(__file__).resolve().parent / "report"
-    out.mkdir(parents=True, exist_ok=True)
-    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
-    im = left.imshow(grid, origin="lower", aspect="auto", cmap="viridis", vmin=0.0,
-                     vmax=max(1.2, float(grid.max())),
-                     extent=(0, len(OVERLAPS), 0, len(ANGLES)))
-    left.set_xticks(np.arange(len(OVERLAPS)) + 0.5, [f"{100 * o:.0f}" for o in OVERLAPS])
-    left.set_yticks(np.arange(len(ANGLES)) + 0.5, [f"{g:.0f}" for g in ANGLES])
+    im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis", vmin=0.0, vmax=vmax,
+                   extent=(0, len(OVERLAPS), 0, len(ANGLES)))
+    ax.set_xticks(np.arange(len(OVERLAPS)) + 0.5, [f"{100 * o:.0f}" for o in OVERLAPS])
+    ax.set_yticks(np.arange(len(ANGLES)) + 0.5, [f"{g:.0f}" for g in ANGLES])
     for i in range(len(ANGLES)):
         for j in range(len(OVERLAPS)):
-            left.text(j + 0.5, i + 0.5, f"{grid[i, j]:.2f}", ha="center", va="center",
-                      color="w" if grid[i, j] < 0.6 else "k", fontsize=8)
-    left.set_xlabel("overlap (% of a's width)")
-    left.set_ylabel("angle off head-on, paths diverging (deg)")
-    left.set_title("engagement: share of the closing speed removed")
-    fig.colorbar(im, ax=left)
-    for g in ANGLES:
-        dv = [next(x["dv_a"] for x in rows if x["overlap"] == o and x["angle"] == g)
-              for o in OVERLAPS]
-        right.plot([100 * o for o in OVERLAPS], [3.6 * v for v in dv], marker="o",
-                   label=f"{g:.0f} deg")
+            ax.text(j + 0.5, i + 0.5, f"{grid[i, j]:.2f}", ha="center", va="center",
+                    color="w" if grid[i, j] < 0.6 else "k", fontsize=8)
+    ax.set_xlabel("overlap (% of a's width)")
+    ax.set_ylabel("angle off head-on, paths diverging (deg)")
+    ax.set_title(title, fontsize=10)
+    return im
+
+
+def main() -> int:
+    started = time.perf_counter()
+    rows = [case(o, g, slope) for slope in (0.0, FLANK_SLOPE) for g in ANGLES for o in OVERLAPS]
+    plain = [x for x in rows if x["slope"] == 0.0]
+    flanks = [x for x in rows if x["slope"] > 0.0]
+    out = Path(__file__).resolve().parent / "report"
+    out.mkdir(parents=True, exist_ok=True)
+    fig, (left, middle, right) = plt.subplots(1, 3, figsize=(16, 4.4))
+    vmax = max(1.2, max(x["engagement"] for x in rows))
+    engagement_map(left, plain, "engagement (share of the closing speed removed):\n"
+                   "no flanks", vmax)
+    im = engagement_map(middle, flanks, f"engagement: groove flanks, slope {FLANK_SLOPE:g}",
+                        vmax)
+    fig.colorbar(im, ax=[left, middle])
+    for k, g in enumerate(ANGLES):
+        for group, style in ((flanks, "-"), (plain, ":")):
+            dv = [next(x["dv_a"] for x in group if x["overlap"] == o and x["angle"] == g)
+                  for o in OVERLAPS]
+            right.plot([100 * o for o in OVERLAPS], [3.6 * v for v in dv], marker="o",
+                       linestyle=style, color=f"C{k}",
+                       label=f"{g:.0f} deg" if group is flanks else None)
     right.set_xlabel("overlap (% of a's width)")
     right.set_ylabel("striker's delta-V (km/h)")
-    right.set_title("two mid-size cars, 56 km/h each")
+    right.set_title("two mid-size cars, 56 km/h each\n(solid: flanks, dotted: none)",
+                    fontsize=10)
     right.legend(fontsize=8)
     right.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(out / "glancing_map.png", dpi=120)
+    fig.savefig(out / "glancing_map.png", dpi=120, bbox_inches="tight")
     lines = [
         "# Glancing map: full engagement to sideswipe",
         "",
         "Written by `python analysis/glancing_map.py` (see its docstring). Two mid-size "
         "cars at 56 km/h each; b overlaps a's left by the overlap and is turned by the "
-        "angle so that its path leaves a's.",
+        "angle so that its path leaves a's; each case without groove flanks (the "
+        f"default) and with them (slope {FLANK_SLOPE:g} on the front and rear rows).",
         "",
         "![engagement map](glancing_map.png)",
         "",
-        "| overlap | angle | engagement | delta-V a km/h | delta-V b km/h | deepest crush a mm "
-        "| deepest crush b mm | separation ms | yaw a deg |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| flanks | overlap | angle | engagement | delta-V a km/h | delta-V b km/h "
+        "| deepest crush a mm | deepest crush b mm | separation ms | yaw a deg |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for x in rows:
         sep = "-" if x["separation"] is None else f"{1e3 * x['separation']:.0f}"
-        lines.append(f"| {100 * x['overlap']:.0f} % | {x['angle']:.0f} deg | "
+        lines.append(f"| {'yes' if x['slope'] > 0 else 'no'} | {100 * x['overlap']:.0f} % | "
+                     f"{x['angle']:.0f} deg | "
                      f"{x['engagement']:.3f} | {3.6 * x['dv_a']:.1f} | {3.6 * x['dv_b']:.1f} | "
                      f"{1e3 * x['crush_a']:.0f} | {1e3 * x['crush_b']:.0f} | {sep} | "
                      f"{x['yaw_a']:.1f} |")
