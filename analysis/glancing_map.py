@@ -9,14 +9,18 @@ b overlapping a given share of a's width on a's left and turned by a given angle
 its path leaves a's (b's heading 180 deg - angle). For each case: the engagement, the
 share of the closing speed along a's axis that the impact removes (1: the fronts lock
 and stop, above 1 with rebound, near 0: the cars slide past each other), both cars'
-delta-V and the deepest crush. Every case runs twice: as the cars are (no groove
-flanks, the model's default) and with groove flanks on their front and rear rows
-(``Outline.flank_slope`` = FLANK_SLOPE, :mod:`mjcrash.engine.vehicle3d`), which let a
-corner plough along a row where without them it catches on the next cell's end.
-Writes ``analysis/report/glancing_map.md`` (the table) and
-``analysis/report/glancing_map.png`` (both engagement maps and the striker's delta-V
-over overlap, one line per angle). tests/test_impact3d.py checks three points of the
-map without flanks, tests/engine/test_flanks.py the oblique scene with them.
+delta-V and the deepest crush. Every case runs three times (VARIANTS): as the cars are
+(square corners, no groove flanks: the model's defaults); with groove flanks on their
+front and rear rows (``Outline.flank_slope`` = FLANK_SLOPE,
+:mod:`mjcrash.engine.vehicle3d`), which let a corner plough along a row where without
+them it catches on the next cell's end; and with flanks and rounded corners
+(``Outline.corner_radius`` = CORNER_RADIUS, an estimate of a mid-size car's plan-view
+bumper corner), whose arcs push a partner's corner sideways. Writes
+``analysis/report/glancing_map.md`` (the table) and ``analysis/report/glancing_map.png``
+(the engagement maps and the striker's delta-V over overlap, one line per angle).
+tests/test_impact3d.py checks three points of the map without flanks,
+tests/engine/test_flanks.py the oblique scene with them, tests/engine/test_corners.py
+the 5 % head-on case with rounded corners.
 """
 
 from __future__ import annotations
@@ -45,8 +49,13 @@ from mjcrash.model import VehicleImpact3D  # noqa: E402
 OVERLAPS = (0.05, 0.10, 0.20, 0.30, 0.40, 0.50)
 ANGLES = (0.0, 5.0, 10.0, 15.0, 20.0, 30.0)
 SPEED = 56 / 3.6
-#: the groove flanks' slope of the second map (oblique_low_overlap_56kph's)
+#: the groove flanks' slope (oblique_low_overlap_56kph's)
 FLANK_SLOPE = 0.25
+#: m, the rounded corners' radius of the third variant
+CORNER_RADIUS = 0.3
+#: (label, flank slope, corner radius m) of each run of every case
+VARIANTS = (("square, no flanks", 0.0, 0.0), ("square, flanks", FLANK_SLOPE, 0.0),
+            ("rounded, flanks", FLANK_SLOPE, CORNER_RADIUS))
 
 
 def world(r, name: str, k: int) -> np.ndarray:
@@ -55,14 +64,15 @@ def world(r, name: str, k: int) -> np.ndarray:
     return np.array([vx * c + vy * s, vx * s - vy * c])
 
 
-def flanked(v, slope: float):
-    return replace(v, outline=replace(v.outline, flank_slope=slope))
+def shaped(v, slope: float, radius: float):
+    return replace(v, outline=replace(v.outline, flank_slope=slope, corner_radius=radius))
 
 
-def case(overlap: float, angle_deg: float, slope: float) -> dict:
+def case(overlap: float, angle_deg: float, variant: tuple[str, float, float]) -> dict:
     base = scenes.load("car_to_car_offset_50kph")
-    sc = VehicleImpact3D(vehicle_a=flanked(base.vehicle_a, slope),
-                         vehicle_b=flanked(base.vehicle_b, slope), speed_a=SPEED,
+    _, slope, radius = variant
+    sc = VehicleImpact3D(vehicle_a=shaped(base.vehicle_a, slope, radius),
+                         vehicle_b=shaped(base.vehicle_b, slope, radius), speed_a=SPEED,
                          speed_b=SPEED, impact_angle=-math.radians(angle_deg), overlap=overlap,
                          duration=0.12, ground_friction=0.7, contact_friction=0.3)
     r = simulate(sc)
@@ -70,7 +80,8 @@ def case(overlap: float, angle_deg: float, slope: float) -> dict:
     a, b = m.vehicles
     rel0 = world(r, "car", 0)[0] - world(r, "other", 0)[0]
     rel1 = world(r, "car", -1)[0] - world(r, "other", -1)[0]
-    return dict(overlap=overlap, angle=angle_deg, slope=slope, engagement=1.0 - rel1 / rel0,
+    return dict(overlap=overlap, angle=angle_deg, variant=variant[0],
+                engagement=1.0 - rel1 / rel0,
                 dv_a=a.delta_v_resultant, dv_b=b.delta_v_resultant,
                 crush_a=a.max_cell_crush, crush_b=b.max_cell_crush,
                 separation=a.separation_time, yaw_a=math.degrees(a.yaw_end))
@@ -95,49 +106,50 @@ def engagement_map(ax, rows: list[dict], title: str, vmax: float):
 
 def main() -> int:
     started = time.perf_counter()
-    rows = [case(o, g, slope) for slope in (0.0, FLANK_SLOPE) for g in ANGLES for o in OVERLAPS]
-    plain = [x for x in rows if x["slope"] == 0.0]
-    flanks = [x for x in rows if x["slope"] > 0.0]
+    rows = [case(o, g, v) for v in VARIANTS for g in ANGLES for o in OVERLAPS]
+    groups = [[x for x in rows if x["variant"] == v[0]] for v in VARIANTS]
     out = Path(__file__).resolve().parent / "report"
     out.mkdir(parents=True, exist_ok=True)
-    fig, (left, middle, right) = plt.subplots(1, 3, figsize=(16, 4.4))
+    fig, axes = plt.subplots(1, len(VARIANTS) + 1, figsize=(5.2 * (len(VARIANTS) + 1), 4.4))
     vmax = max(1.2, max(x["engagement"] for x in rows))
-    engagement_map(left, plain, "engagement (share of the closing speed removed):\n"
-                   "no flanks", vmax)
-    im = engagement_map(middle, flanks, f"engagement: groove flanks, slope {FLANK_SLOPE:g}",
-                        vmax)
-    fig.colorbar(im, ax=[left, middle])
+    for ax, (label, slope, radius), group in zip(axes, VARIANTS, groups, strict=False):
+        im = engagement_map(ax, group, f"engagement: {label}\n(slope {slope:g}, corner "
+                            f"radius {radius:g} m)", vmax)
+    fig.colorbar(im, ax=list(axes[:-1]), label="share of the closing speed removed")
+    right = axes[-1]
+    styles = (":", "--", "-")
     for k, g in enumerate(ANGLES):
-        for group, style in ((flanks, "-"), (plain, ":")):
+        for group, style in zip(groups, styles, strict=True):
             dv = [next(x["dv_a"] for x in group if x["overlap"] == o and x["angle"] == g)
                   for o in OVERLAPS]
             right.plot([100 * o for o in OVERLAPS], [3.6 * v for v in dv], marker="o",
                        linestyle=style, color=f"C{k}",
-                       label=f"{g:.0f} deg" if group is flanks else None)
+                       label=f"{g:.0f} deg" if style == "-" else None)
     right.set_xlabel("overlap (% of a's width)")
     right.set_ylabel("striker's delta-V (km/h)")
-    right.set_title("two mid-size cars, 56 km/h each\n(solid: flanks, dotted: none)",
-                    fontsize=10)
+    right.set_title("striker's delta-V, two mid-size cars at 56 km/h\n(dotted: square, no "
+                    "flanks; dashed: flanks; solid: rounded, flanks)", fontsize=9)
     right.legend(fontsize=8)
     right.grid(alpha=0.3)
-    fig.savefig(out / "glancing_map.png", dpi=120, bbox_inches="tight")
+    fig.savefig(out / "glancing_map.png", dpi=110, bbox_inches="tight")
     lines = [
         "# Glancing map: full engagement to sideswipe",
         "",
         "Written by `python analysis/glancing_map.py` (see its docstring). Two mid-size "
         "cars at 56 km/h each; b overlaps a's left by the overlap and is turned by the "
-        "angle so that its path leaves a's; each case without groove flanks (the "
-        f"default) and with them (slope {FLANK_SLOPE:g} on the front and rear rows).",
+        "angle so that its path leaves a's; each case as the cars are (square corners, no "
+        f"groove flanks), with flanks (slope {FLANK_SLOPE:g}) and with flanks and rounded "
+        f"corners (radius {CORNER_RADIUS:g} m).",
         "",
         "![engagement map](glancing_map.png)",
         "",
-        "| flanks | overlap | angle | engagement | delta-V a km/h | delta-V b km/h "
+        "| outline | overlap | angle | engagement | delta-V a km/h | delta-V b km/h "
         "| deepest crush a mm | deepest crush b mm | separation ms | yaw a deg |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for x in rows:
         sep = "-" if x["separation"] is None else f"{1e3 * x['separation']:.0f}"
-        lines.append(f"| {'yes' if x['slope'] > 0 else 'no'} | {100 * x['overlap']:.0f} % | "
+        lines.append(f"| {x['variant']} | {100 * x['overlap']:.0f} % | "
                      f"{x['angle']:.0f} deg | "
                      f"{x['engagement']:.3f} | {3.6 * x['dv_a']:.1f} | {3.6 * x['dv_b']:.1f} | "
                      f"{1e3 * x['crush_a']:.0f} | {1e3 * x['crush_b']:.0f} | {sep} | "

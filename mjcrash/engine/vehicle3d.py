@@ -53,6 +53,21 @@ against 281 in ``oblique_low_overlap_56kph``), yet that scene runs faster with t
 than without, its contacts fewer and lighter once nothing catches
 (``analysis/bench_3d.py``).
 
+Rounded corners (``Outline.corner_radius`` R > 0; square by default): the capsules
+near a corner lie along the arc of radius R - r (r the capsule radius) about the
+corner's centre, so the outline's surface is the rounded footprint of
+:meth:`~mjcrash.model.planar.Vehicle3D.outline_polygon`, which the layout places; the
+rows' capsules end where the arc meets its 45 degree line. Each cell still crushes along
+its row's normal. A partner's corner that meets the arc is pushed sideways by the
+contact normal: in a head-on car-to-car impact at 5 % overlap, two cars with R = 0.3 m
+and flanks remove 3 % of the closing speed where square ones lock and remove 96 %
+(``analysis/glancing_map.py``). Known limit: two dented side rows sliding past each
+other in a long sideswipe can still lock capsule end on capsule end (the flanks serve
+a corner in a groove, not two grooved rows): ``oblique_low_overlap_56kph`` with R =
+0.3 m glances at 100 and 50 mm cells (striker delta-V 0.75 and 0.85 m/s) and locks at
+25 mm (5.5 m/s), where the capsules are 12.5 mm thin; so that scene keeps square
+corners.
+
 Laws (fixed tendons, deflection = coef . qpos): front cells carry their shares of the
 vehicle's front elements (``<veh>/<row><j>/<element>``, the end that was ``barrier`` the
 cell), side and rear cells their CRASH3 law (``<veh>/<row><j>/structure``), riders the
@@ -77,7 +92,7 @@ import numpy as np
 
 from ..model import CELL_Z, AnyElement, Belt, Vehicle3D
 from ..model.layout import VehiclePose
-from ..model.outline import CAPSULE_RADIUS, Cell
+from ..model.outline import CAPSULE_RADIUS, Cell, corner_setback
 from ..model.wheel import WheelLump
 from .spec import PendingElement, block_size, box_inertia
 
@@ -229,15 +244,17 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
         lo_end, hi_end = (first, last) if ahead > 0 else (last, first)
         lo = -0.5 * cell.width + (r if lo_end else INSET * r)
         hi = 0.5 * cell.width - (r if hi_end else INSET * r)
+        ends = _axis_ends(veh, cell, row, lo, hi, r)
         kw = dict(name=jname, material="interface", group=0, contype=group,
                   conaffinity=other | 4 * other)
-        if hi - lo > 1e-9:
+        (x0, y0), (x1, y1) = ends
+        if math.hypot(x1 - x0, y1 - y0) > 1e-9:
             body.add_geom(type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0.0, 0.0],
-                          fromto=[lo * tx, lo * ty, 0.0, hi * tx, hi * ty, 0.0], **kw)
+                          fromto=[x0, y0, 0.0, x1, y1, 0.0], **kw)
         else:
             body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[r, 0.0, 0.0],
-                          pos=[0.5 * (lo + hi) * tx, 0.5 * (lo + hi) * ty, 0.0], **kw)
-        flanks = _flanks(body, veh, cell, row, (lo, hi), (lo_end, hi_end), r, group, other)
+                          pos=[0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.0], **kw)
+        flanks = _flanks(body, veh, cell, row, ends, (lo_end, hi_end), r, group, other)
         cells.append(dict(cell=cell, joint=jname, anchor=anchor, axis=(-nx, -ny), flanks=flanks,
                           carrier=cell_joint(name, veh.cell(cell.carrier)) if cell.carrier
                           else "", mass=cell.mass, izz=inertia[2]))
@@ -282,32 +299,70 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
                         riders=riders, cells=cells, tyres=tyres, wheels=wheels)
 
 
+def _row_span(cell: Cell, row: list[Cell]) -> tuple[float, float, float]:
+    """(the cell's centre, the row's two ends) as coordinates along the cell's tangent."""
+    tx, ty = cell.tangent
+    along = [c.centre[0] * tx + c.centre[1] * ty for c in row]
+    here = cell.centre[0] * tx + cell.centre[1] * ty
+    return (here, min(a - 0.5 * c.width for a, c in zip(along, row, strict=True)),
+            max(a + 0.5 * c.width for a, c in zip(along, row, strict=True)))
+
+
+def _axis_ends(veh: Vehicle3D, cell: Cell, row: list[Cell], lo: float, hi: float,
+               r: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The (x, y) ends of a cell's capsule axis in its body's frame (whose origin lies
+    on the straight axis, r inside the outline), from its along-row extent [lo, hi]
+    about the cell's centre. Square corners: the straight axis. Rounded ones
+    (``Outline.corner_radius`` R): the axis follows the arc of radius R - r, set back
+    inward by :func:`~mjcrash.model.outline.corner_setback`, and a row's capsules end
+    where the arc meets its 45 degree line, R - (R - r)/sqrt(2) from the row's end,
+    where the neighbouring row's capsules end too (a cell that lies wholly beyond that
+    line keeps a sphere there)."""
+    tx, ty = cell.tangent
+    nx, ny = cell.normal
+    radius = veh.outline.corner_radius
+    if radius <= 0.0:
+        return (lo * tx, lo * ty), (hi * tx, hi * ty)
+    here, row_lo, row_hi = _row_span(cell, row)
+    meet = radius - (radius - r) / math.sqrt(2.0)
+    first, last = row_lo + meet - here, row_hi - meet - here
+    lo, hi = min(max(lo, first), last), max(min(hi, last), first)
+    if hi < lo:
+        lo = hi = first if abs(first) < abs(last) else last
+
+    def point(at: float) -> tuple[float, float]:
+        u = min(here + at - row_lo, row_hi - here - at) - r
+        back = corner_setback(u, radius - r)
+        return (at * tx - back * nx, at * ty - back * ny)
+    return point(lo), point(hi)
+
+
 def _flanks(body: mujoco.MjsBody, veh: Vehicle3D, cell: Cell, row: list[Cell],
-            axis_ends: tuple[float, float], row_ends: tuple[bool, bool], r: float,
-            group: int, other: int) -> list[str]:
+            axis_ends: tuple[tuple[float, float], tuple[float, float]],
+            row_ends: tuple[bool, bool], r: float, group: int, other: int) -> list[str]:
     """Add a cell's groove flanks (capsules from one radius below its capsule's axis
     ends, inward by the outline's ``flank_depth`` and leaning ``flank_slope`` into the
-    neighbour's column, shortened to stay two radii inside the row's ends); return
-    their geom names. Only at ends shared with a neighbour, only in FLANK_ROWS."""
+    neighbour's column, shortened to stay two radii inside the row's straight part);
+    return their geom names. Only at ends shared with a neighbour, only in FLANK_ROWS."""
     slope, reach = veh.outline.flank_slope, veh.outline.flank_depth
     if slope <= 0.0 or cell.row not in FLANK_ROWS:
         return []
     nx, ny = cell.normal
     tx, ty = cell.tangent
-    along = [c.centre[0] * tx + c.centre[1] * ty for c in row]
-    here = cell.centre[0] * tx + cell.centre[1] * ty
-    row_lo = min(a - 0.5 * c.width for a, c in zip(along, row, strict=True))
-    row_hi = max(a + 0.5 * c.width for a, c in zip(along, row, strict=True))
+    here, row_lo, row_hi = _row_span(cell, row)
+    row_lo += veh.outline.corner_radius
+    row_hi -= veh.outline.corner_radius
     names = []
-    for end, at, lean, row_end in (("lo", axis_ends[0], -1.0, row_ends[0]),
-                                   ("hi", axis_ends[1], 1.0, row_ends[1])):
+    for end, (ax, ay), lean, row_end in (("lo", axis_ends[0], -1.0, row_ends[0]),
+                                         ("hi", axis_ends[1], 1.0, row_ends[1])):
         if row_end:
             continue
+        at = ax * tx + ay * ty
         room = here + at - row_lo if lean < 0.0 else row_hi - here - at
         depth = min(reach, (room - 2.0 * r) / slope)
         if depth <= r:
             continue
-        x0, y0 = at * tx - r * nx, at * ty - r * ny
+        x0, y0 = ax - r * nx, ay - r * ny
         x1 = x0 - depth * nx + lean * slope * depth * tx
         y1 = y0 - depth * ny + lean * slope * depth * ty
         name = f"{body.name}/flank_{end}"

@@ -68,6 +68,7 @@ __all__ = [
     "ROWS",
     "RowName",
     "cell_law",
+    "corner_setback",
     "crash3_residual",
     "row_cells",
     "scaled_element",
@@ -78,6 +79,8 @@ RowName = Literal["front", "left", "right", "rear"]
 ROWS: tuple[RowName, ...] = ("front", "left", "right", "rear")
 #: m, radius of a cell's capsule (its rounded edge; the capsule lies inside the outline)
 CAPSULE_RADIUS = 0.03
+#: m, the smallest non-zero corner radius (Outline.corner_radius)
+MIN_CORNER_RADIUS = 0.1
 #: m, how far a CRASH3 cell's loading table reaches (its last point; beyond: the line)
 CRASH3_TABLE_END = 1.0
 
@@ -123,6 +126,12 @@ class Outline:
             crushed a groove then ploughs on along the row, crushing the next cells,
             where without flanks it meets the next cell's end as a wall.
         flank_depth: m, how deep below the outline the flanks reach.
+        corner_radius: m, the plan-view radius of the outline's four corners (0, the
+            default: square; else at least MIN_CORNER_RADIUS and at most half the
+            width and the crush zones' depths). The cells' capsules near a corner lie
+            along the arc (:func:`corner_setback`), each cell still crushing along its
+            row's normal: a partner that meets a rounded corner is pushed sideways by
+            the contact's normal, which a square corner meets head-on.
     """
 
     cell_width: float = field(default=0.1, metadata=quantity("length"))
@@ -145,6 +154,7 @@ class Outline:
     fender_factor: float = field(default=0.2, metadata=quantity("dimensionless"))
     flank_slope: float = field(default=0.0, metadata=quantity("dimensionless"))
     flank_depth: float = field(default=0.3, metadata=quantity("length"))
+    corner_radius: float = field(default=0.0, metadata=quantity("length"))
 
     def __post_init__(self) -> None:
         o = "Outline"
@@ -193,6 +203,12 @@ class Outline:
             _fail(o, "flank_slope", slope, "must be <= 1 (a flank leans at most 45 deg)")
         object.__setattr__(self, "flank_slope", slope)
         object.__setattr__(self, "flank_depth", _positive(o, "flank_depth", self.flank_depth))
+        radius = _nonnegative(o, "corner_radius", self.corner_radius)
+        if 0.0 < radius < MIN_CORNER_RADIUS:
+            _fail(o, "corner_radius", radius,
+                  f"must be 0 (square) or at least {MIN_CORNER_RADIUS:g} m (a few capsule "
+                  "radii)")
+        object.__setattr__(self, "corner_radius", radius)
 
     def side_stiffness(self) -> Crash3Stiffness:
         """CRASH3 A, B of the sides (given, or the class medians)."""
@@ -332,6 +348,17 @@ def _nonnegative(owner: str, name: str, value: object) -> float:
     return v
 
 
+def corner_setback(along: float, radius: float) -> float:
+    """m, how far a rounded corner of ``radius`` (m) sets the outline back (inward,
+    along the row's normal) at ``along`` m from the row's end: radius -
+    sqrt(radius^2 - (radius - along)^2) within the arc (along < radius), 0 beyond it.
+    A square corner (radius 0) sets nothing back."""
+    if radius <= 0.0 or along >= radius:
+        return 0.0
+    u = max(along, 0.0)
+    return radius - math.sqrt(max(radius * radius - (radius - u) ** 2, 0.0))
+
+
 def _split(length: float, cell_width: float) -> int:
     return max(1, math.ceil(length / cell_width * (1.0 - 1e-12)))
 
@@ -376,6 +403,10 @@ def row_cells(outline: Outline, *, length: float, width: float, cg_front: float,
     o = outline
     rear_depth = o.rear_depth if o.rear_depth is not None else 0.15 * length
     side_len = length - front_depth - rear_depth
+    limit = min(0.5 * width, front_depth, rear_depth)
+    if o.corner_radius > limit:
+        _fail("Outline", "corner_radius", o.corner_radius,
+              f"must be at most half the width and the crush zones' depths ({limit:g} m)")
     if side_len < o.cell_width:
         _fail("Outline", "rear_depth", rear_depth,
               f"the crush zones (front {front_depth:g} m, rear {rear_depth:g} m) leave "

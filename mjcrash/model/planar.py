@@ -78,6 +78,8 @@ CELL_Z = 0.5
 FACE_Z0 = 0.2
 #: m, how far two outlines may overlap at t = 0 (rounding of placed positions)
 OVERLAP_TOL = 1e-6
+#: chords per rounded corner of :meth:`Vehicle3D.outline_polygon`
+CORNER_SEGMENTS = 8
 
 
 class PoleMissWarning(UserWarning):
@@ -457,11 +459,23 @@ class Vehicle3D:
         return (replace(law, front=cell.name, rear=self.body_mass),)
 
     def outline_polygon(self) -> tuple[tuple[float, float], ...]:
-        """The footprint rectangle in the vehicle frame (m), counterclockwise."""
+        """The footprint in the vehicle frame (m), counterclockwise: the rectangle, its
+        corners rounded by ``outline.corner_radius`` (CORNER_SEGMENTS chords each)."""
         v = self.v
         a = self.cg_front
         h = 0.5 * v.width
-        return ((a, -h), (a, h), (a - v.length, h), (a - v.length, -h))
+        radius = self.outline.corner_radius
+        if radius <= 0.0:
+            return ((a, -h), (a, h), (a - v.length, h), (a - v.length, -h))
+        b = a - v.length
+        centres = ((a - radius, -h + radius), (a - radius, h - radius),
+                   (b + radius, h - radius), (b + radius, -h + radius))
+        points = []
+        for k, (cx, cy) in enumerate(centres):
+            for j in range(CORNER_SEGMENTS + 1):
+                phi = 0.5 * math.pi * (k - 1 + j / CORNER_SEGMENTS)
+                points.append((cx + radius * math.cos(phi), cy + radius * math.sin(phi)))
+        return tuple(points)
 
 
 def yaw_inertia_of_box(mass: float, length: float, width: float, height: float) -> float:
