@@ -16,6 +16,8 @@ from mjcrash.engine import build, simulate
 from mjcrash.model import BarrierImpact3D, Outline, RigidWall, VehicleImpact3D
 from mjcrash.model.outline import CAPSULE_RADIUS, corner_setback
 
+from .rest_pose import at_rest
+
 CAR = scenes.load("wall_3d_56kph").vehicle
 RADIUS = 0.3
 
@@ -50,13 +52,9 @@ def test_footprint_is_the_rounded_rectangle() -> None:
 
 def test_capsules_follow_the_arc_and_the_rows_meet_at_45_degrees() -> None:
     veh = rounded(CAR)
-    built = build(BarrierImpact3D(vehicle=veh, speed=10.0, barrier=RigidWall()))
-    m = built.model
-    d = mujoco.MjData(m)
-    mujoco.mj_resetDataKeyframe(m, d, 0)
-    mujoco.mj_forward(m, d)
-    slot = built.vehicles[0]
-    origin, rot = d.xpos[slot.body], d.xmat[slot.body].reshape(3, 3)
+    pose = at_rest(veh)
+    m, d = pose.built.model, pose.data
+    slot = pose.built.vehicles[0]
     r = CAPSULE_RADIUS
     a, h, b = veh.cg_front, 0.5 * veh.v.width, veh.cg_front - veh.v.length
     centres = [(a - RADIUS, -h + RADIUS), (a - RADIUS, h - RADIUS),
@@ -64,9 +62,9 @@ def test_capsules_follow_the_arc_and_the_rows_meet_at_45_degrees() -> None:
     ends = []
     for s in slot.cells:
         g = s.geom
-        c = rot.T @ (d.geom_xpos[g] - origin)
+        c = pose.local(d.geom_xpos[g])
         if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE:
-            axis = rot.T @ d.geom_xmat[g].reshape(3, 3)[:, 2]
+            axis = pose.geom_axis(g)
             pts = [c + k * m.geom_size[g][1] * axis for k in (-1.0, 1.0)]
         else:
             pts = [c]

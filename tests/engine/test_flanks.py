@@ -17,6 +17,8 @@ from mjcrash.metrics import metrics
 from mjcrash.model import BarrierImpact3D, Outline, RigidWall
 from mjcrash.model.outline import CAPSULE_RADIUS
 
+from .rest_pose import at_rest
+
 CAR = scenes.load("wall_3d_56kph").vehicle
 SLOPE = 0.25
 
@@ -32,13 +34,8 @@ def flank_geoms(model: mujoco.MjModel) -> list[int]:
 
 def test_flanks_lean_over_the_neighbour_and_stay_inside_the_outline() -> None:
     veh = flanked(CAR)
-    built = build(BarrierImpact3D(vehicle=veh, speed=10.0, barrier=RigidWall()))
-    m = built.model
-    d = mujoco.MjData(m)
-    mujoco.mj_resetDataKeyframe(m, d, 0)
-    mujoco.mj_forward(m, d)
-    body = built.vehicles[0].body
-    origin, rot = d.xpos[body], d.xmat[body].reshape(3, 3)
+    pose = at_rest(veh)
+    built, m, d = pose.built, pose.built.model, pose.data
     slots = {s.cell.name: s for s in built.vehicles[0].cells}
     names = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g): g for g in flank_geoms(m)}
     interior = [(c, end) for c in veh.cells if c.row in ("front", "rear")
@@ -51,8 +48,8 @@ def test_flanks_lean_over_the_neighbour_and_stay_inside_the_outline() -> None:
     r = CAPSULE_RADIUS
     for name, g in names.items():
         cell = slots[name.split("/")[1]].cell
-        centre = rot.T @ (d.geom_xpos[g] - origin)
-        axis = rot.T @ d.geom_xmat[g].reshape(3, 3)[:, 2]
+        centre = pose.local(d.geom_xpos[g])
+        axis = pose.geom_axis(g)
         half = m.geom_size[g][1]
         ends = [centre + s * half * axis for s in (-1.0, 1.0)]
         nx, ny = cell.normal
