@@ -284,3 +284,22 @@ def test_occupant_model_picks_the_dummy(tmp_path, capsys) -> None:
     assert cli.main(["run", "frontal_56kph", "--out", str(tmp_path / "x"),
                      "--occupant-model", "hybrid_iii_5th"]) == 2
     assert "--occupant-model: needs --occupant" in capsys.readouterr().err
+
+
+def test_3d_summary_prints_each_damaged_row_with_its_crash3_profile() -> None:
+    """car_into_side_50kph damages the striker's front and the struck car's left side:
+    the summary prints one damage line per damaged row, its C1..C6 those of metrics."""
+    from mjcrash.cli.text import summary_text
+    from mjcrash.engine import simulate
+    from mjcrash.metrics import metrics
+
+    result = simulate(scenes.load("car_into_side_50kph"))
+    m = metrics(result)
+    text = summary_text(result, m)
+    damaged = [d for v in m.vehicles for d in v.damage]
+    lines = [line.strip() for line in text.splitlines() if line.strip().startswith("damage ")]
+    assert [line.split(":")[0] for line in lines] == [f"damage {d.row}" for d in damaged]
+    assert {d.row for d in damaged} >= {"front", "left"}, "the striker's front, the struck side"
+    for d, line in zip(damaged, lines, strict=True):
+        profile = ", ".join(f"{1e3 * c:.0f}" for c in d.profile)
+        assert f"C1..C6 {profile} mm" in line, line

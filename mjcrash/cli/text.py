@@ -7,6 +7,7 @@ import math
 from .. import __version__
 from ..metrics import Metrics, OccupantInjury, VehicleMetrics3D
 from ..metrics.occupant_door import DoorLoads, door_loads
+from ..metrics.planar import SideDamage
 from ..result import Result
 from ..units import show, to_display
 
@@ -49,9 +50,25 @@ def _vehicle_lines(v) -> list[str]:
             f"    end: x {show(v.final_x, 'position')}, y {show(v.final_y, 'position')}, "
             f"heading {show(v.final_heading, 'angle')}",
         ]
+        lines += [damage_line(d) for d in v.damage]
     top = sorted(v.absorbed_energy.items(), key=lambda kv: -abs(kv[1]))
     lines.append("    absorbed " + ", ".join(f"{k} {show(e, 'energy')}" for k, e in top))
     return lines
+
+
+def damage_line(d: SideDamage) -> str:
+    """One damaged row of a 3D vehicle: CRASH3's C1..C6 (residual crush, mm) over the
+    damage width from its first station (J211: y across the front and rear, x along a
+    side), the energy-equivalent speed, the energy the row absorbed and CRASH3's energy
+    of the profile, and the row's intrusion (deepest crush, fastest crush rate)."""
+    profile = ", ".join(f"{to_display(c, 'length'):.0f}" for c in d.profile)
+    axis = "y" if d.row in ("front", "rear") else "x"
+    return (f"    damage {d.row}: C1..C6 {profile} mm over {show(d.width, 'length')} from "
+            f"{axis} {show(d.start, 'position')}; EES {show(d.ees, 'velocity')}, absorbed "
+            f"{show(d.absorbed, 'energy')} (CRASH3 {show(d.crash3_energy, 'energy')}); "
+            f"intrusion {show(d.intrusion, 'length')} at {show(d.intrusion_time, 'time')}, "
+            f"{show(d.intrusion_velocity, 'velocity')} at "
+            f"{show(d.intrusion_velocity_time, 'time')}")
 
 
 def occupant_lines(m: OccupantInjury) -> list[str]:
