@@ -131,3 +131,20 @@ def test_rounded_corners_turn_a_5_percent_head_on_impact_into_a_sideswipe() -> N
     square, round_ = engagement(0.0), engagement(RADIUS)
     assert square > 0.5, f"square corners: engagement {square:.3f}"
     assert round_ < 0.1, f"rounded corners: engagement {round_:.3f}"
+
+
+def test_impact_variants_of_a_rounded_car_equal_a_fresh_build() -> None:
+    """The reparameteriser lays a case out with the rounded footprint, as the builder."""
+    from mjcrash.engine import Reparameteriser3D
+
+    from .test_reparam import assert_same_build
+
+    base = scenes.load("oblique_low_overlap_56kph")
+    base = replace(base, vehicle_a=rounded(base.vehicle_a), vehicle_b=rounded(base.vehicle_b))
+    rep = Reparameteriser3D.of(build(base))
+    assert rep is not None
+    for values in ({"impact_angle": -0.2, "overlap": 0.3}, {"speed_a": 13.0, "overlap": 0.12}):
+        sc = replace(base, **values)
+        derived = rep.derive(sc)
+        assert derived is not None, f"{values}: not derived"
+        assert_same_build(build(sc), derived, f"rounded {values}")
