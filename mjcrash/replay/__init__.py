@@ -29,7 +29,10 @@ world, +z up; the barrier face is the plane x = 0 and vehicle a drives +x):
   the lumped masses as spheres; ``elements/<element>``, each element as a line
   between its ends coloured by its force (grey to red, relative to its own peak;
   3D: a line per load path, and ``elements/bumper_beam``); ``contact/<element>``
-  (3D: ``contact/total``), arrows of the force the partner exerts. A vertex's
+  (3D: ``contact/total``), arrows of the force the partner exerts; 3D:
+  ``outline/dented``, the outline's cells joined in a ring at the model height, each
+  point moved in by its cell's crush (the dents of every row, the struck side's too),
+  coloured by the depth of dent. A vertex's
   station s (m behind the front) sits at body-frame x = -s.
 * ``/plots/acceleration/<vehicle>/<mass>`` (g; sled tests: ground frame, and the
   sled's own ``.../sled``), ``/plots/acceleration_cfc60/...`` (g, CFC 60 filtered,

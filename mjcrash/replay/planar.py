@@ -26,6 +26,7 @@ from ..model import (
     Vehicle3D,
 )
 from ..model import layout as planar_layout
+from ..model.outline import corner_setback
 from ..result import Result
 from .crush import front_names, front_y, parallel_groups, path_crush
 from .eventlog import Event, planar_events
@@ -44,6 +45,51 @@ from .scene import (
     ShiftField,
 )
 from .style import CONCRETE, CONTACT_LINE, HONEYCOMB, PATH_COLORS
+
+
+def outline_points(result: Result, v3: Vehicle3D, idx: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """(rest [C, 2], moved [F, C, 2]) m: every cell's surface point (body frame: x from
+    the undeformed front's centre, y left), around the outline (by angle about its
+    centre), undeformed (on the corner's arc where the corners are rounded) and how far
+    it has moved in at the frames ``idx``: by its crush along its normal, and by its
+    carrier's crush along the carrier's normal (a side cell in a crush zone rides on
+    the corner cell)."""
+    radius = v3.outline.corner_radius
+    rest, moved = [], []
+    for cell in v3.cells:
+        nx, ny = cell.normal
+        tx, ty = cell.tangent
+        row = v3.row(cell.row)
+        along = [(c.centre[0] * tx + c.centre[1] * ty, c.width) for c in row]
+        here = cell.centre[0] * tx + cell.centre[1] * ty
+        end = min(here - min(a - 0.5 * w for a, w in along),
+                  max(a + 0.5 * w for a, w in along) - here)
+        back = corner_setback(end, radius)
+        rest.append((cell.centre[0] - v3.cg_front - back * nx, cell.centre[1] - back * ny))
+        move = -result[f"{v3.name}/{cell.name}/crush"][idx][:, None] * np.array([nx, ny])
+        if cell.carrier:
+            carrier = v3.cell(cell.carrier)
+            move = move - result[f"{v3.name}/{carrier.name}/crush"][idx][:, None] * \
+                np.array(carrier.normal)
+        moved.append(move)
+    rest_arr = np.array(rest)
+    order = np.argsort(np.arctan2(rest_arr[:, 1], rest_arr[:, 0] + 0.5 * v3.v.length))
+    return rest_arr[order], np.stack(moved, axis=1)[:, order]
+
+
+def outline_lines(result: Result, v3: Vehicle3D, idx: np.ndarray, height: float) -> Lines:
+    """The dented outline, ``.../outline/dented``: a closed ring of segments between the
+    cells' surface points (:func:`outline_points`) at ``height``, each segment coloured
+    by its ends' mean depth of dent (relative to the largest)."""
+    rest, moved = outline_points(result, v3, idx)
+    pts = rest[None] + moved  # [F, C, 2]
+    seg = np.zeros((len(idx), pts.shape[1], 2, 3))
+    seg[:, :, 0, :2], seg[:, :, 1, :2] = pts, np.roll(pts, -1, axis=1)
+    seg[:, :, :, 2] = height
+    depth = np.linalg.norm(moved, axis=2)
+    return Lines("dented", seg, 0.5 * (depth + np.roll(depth, -1, axis=1)), "dented outline",
+                 group="outline")
 
 
 def vehicle3d(scenario: Scenario, vehicle: Vehicle) -> Vehicle3D:
@@ -126,10 +172,12 @@ class Planar(SceneDrawer):
         return Lines(element.name, pts, force, element.name)
 
     def element_lines(self, scene: Scene, vehicle: Vehicle) -> list[Lines]:
-        """The elements, and the bumper beams joining the paths' fronts."""
+        """The elements, the bumper beams joining the paths' fronts, and the dented
+        outline (:func:`outline_lines`)."""
         out = super().element_lines(scene, vehicle)
         result, idx = scene.result, scene.frames
         v3 = vehicle3d(result.scenario, vehicle)
+        out.append(outline_lines(result, v3, idx, scene.model_height))
         if f"{vehicle.name}/beam0/force" in result.channels:
             crush = path_crush(result, v3)[idx]
             ys = front_y(v3)

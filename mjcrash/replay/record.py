@@ -226,7 +226,7 @@ def mass_radius(mass: float) -> float:
 
 def _log_lines(rec: rr.RecordingStream, root: str, scene: Scene, lines: Lines) -> None:
     """Element lines: points [F, S, K, 3] (S strips of K points), force [F, S] (N)."""
-    path = f"{root}/elements/{lines.name}"
+    path = f"{root}/{lines.group}/{lines.name}"
     n, count = lines.points.shape[0], lines.points.shape[1]
     rec.log(path, rr.LineStrips3D.from_fields(
         radii=[0.012], labels=[lines.label], show_labels=False), static=True)

@@ -83,16 +83,18 @@ class BodyFrame:
 
 @dataclass(frozen=True)
 class Lines:
-    """Element lines in a vehicle's body frame: ``.../elements/<name>``.
+    """Lines in a vehicle's body frame: ``.../<group>/<name>`` (``elements``: element
+    lines).
 
-    points: [F, S, K, 3] m, S strips of K points per frame; force: [F, S] N, which
-    colours each strip (relative to the entity's own peak).
+    points: [F, S, K, 3] m, S strips of K points per frame; force: [F, S] (N for
+    elements; any measure that colours each strip, relative to the entity's own peak).
     """
 
     name: str
     points: np.ndarray
     force: np.ndarray
     label: str
+    group: str = "elements"
 
 
 @dataclass(frozen=True)

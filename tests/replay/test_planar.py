@@ -124,3 +124,33 @@ def test_crush_profile_bars_are_the_paths_by_number(planar_runs):
                                err_msg="crush profile heights (mm)")
     (name,) = [n for kind, _o, n in blueprint_views(path) if kind == "BarChart"]
     assert "load path 0 (right)" in name and name.startswith("Crush (mm)"), name
+
+
+def test_dented_outline_is_logged_and_follows_the_cells(planar_runs):
+    """The pole dents the front: the logged outline ring (``outline/dented``, one segment
+    per cell) starts on the undeformed footprint and its front points move back by
+    their cells' crush; the side and rear points stay."""
+    from mjcrash.replay.planar import outline_points
+
+    result, path = planar_runs["pole_32kph"]
+    (v3,) = result.scenario.vehicles3d
+    entity = "/world/vehicles/car/outline/dented"
+    assert entity in entity_paths(path)
+    _t, strips = temporal(path, entity, "LineStrips3D:strips")
+    idx = replay.frame_indices(result)
+    assert len(strips) == len(idx) and len(strips[-1]) == len(v3.cells), "a ring per frame"
+    rest, moved = outline_points(result, v3, idx)
+    half_w, length = 0.5 * v3.v.width, v3.v.length
+    on_edge = np.minimum.reduce([np.abs(rest[:, 0]), np.abs(rest[:, 0] + length),
+                                 np.abs(np.abs(rest[:, 1]) - half_w)])
+    np.testing.assert_allclose(on_edge, 0.0, atol=1e-9, err_msg="rest ring on the footprint")
+    logged = np.array([seg[0] for seg in strips[-1]])[:, :2]
+    np.testing.assert_allclose(logged, rest + moved[-1], atol=1e-6, err_msg="last ring")
+    front = np.abs(rest[:, 0]) < 1e-9
+    by_y = {round(float(c.centre[1]), 9): c for c in v3.row("front")}
+    for (x0, y0), (dx, dy) in zip(rest[front], moved[-1][front], strict=True):
+        crush = result[f"car/{by_y[round(float(y0), 9)].name}/crush"][idx[-1]]
+        assert abs(dx + crush) < 1e-12, (x0, y0)
+        assert dy == 0.0
+    assert np.max(-moved[-1][front, 0]) > 0.4, "the pole's dent"
+    assert np.abs(moved[-1][~front]).max() < 0.05, "sides and rear nearly intact"
