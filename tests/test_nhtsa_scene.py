@@ -7,9 +7,11 @@ from __future__ import annotations
 import math
 
 import pytest
+from shared_data import NHTSA_10146  # noqa: E402
 
 from mjcrash import scenes
-from mjcrash.io.nhtsa_scene import scene_from_nhtsa, wrap_deg
+from mjcrash.io import read_nhtsa
+from mjcrash.io.nhtsa_scene import header_of, scene_from_nhtsa, scene_from_test, wrap_deg
 from mjcrash.model import BarrierImpact3D, Pole, RigidWall, VehicleImpact3D, geometry2d
 from mjcrash.model.layout import layout
 
@@ -102,3 +104,39 @@ def test_frontal_car_to_car_offset_to_the_right() -> None:
         scene_from_nhtsa({"TSTCFN": "VTV", "OTHER_VEHSPD": 50}, CAR)
     with pytest.raises(ValueError, match="TSTCFN = 'XXX'"):
         scene_from_nhtsa({"TSTCFN": "XXX"}, CAR)
+
+
+@pytest.mark.skipif(not NHTSA_10146.is_dir(), reason="NHTSA test 10146 not available")
+def test_a_real_ncap_header_becomes_its_scene() -> None:
+    """NHTSA 10146 (NCAP: a Camry into the load-cell barrier, square, 57.09 km/h): its
+    EV5 header read by read_nhtsa maps to a full-width rigid wall at the test's speed."""
+    test = read_nhtsa(NHTSA_10146)
+    header = header_of(test)
+    assert header["TSTCFN"] == "VTB" and header["BARSHP"] == "LCB"
+    assert header["VEHSPD"] == "57.09" and "OTHER_VEHSPD" not in header
+    sc = scene_from_test(test, CAR)
+    assert isinstance(sc, BarrierImpact3D) and isinstance(sc.barrier, RigidWall)
+    assert sc.speed == pytest.approx(57.09 / 3.6) and sc.heading == 0.0
+    assert sc.barrier.angle == 0.0
+    assert sc.title.startswith("NHTSA 10146: NCAP - 2018 TOYOTA CAMRY")
+    with pytest.raises(ValueError, match=r"test_vehicle = 2: test 10146 has vehicles \[1\]"):
+        header_of(test, test_vehicle=2)
+
+
+def test_a_two_vehicle_header_takes_the_striker_from_the_other_record() -> None:
+    """ITV: the test vehicle's record gives VEHSPD, the other's its speed (OTHER_VEHSPD)
+    and crab (CRBANG): the FMVSS 214 geometry, as the header-dictionary test builds it."""
+    from mjcrash.io.testdata import TestData, TestObject
+
+    test = TestData(test_number="214", title="side", attributes={
+        "TEST.TSTCFN": "ITV", "TEST.IMPANG": "270", "TEST.IMPPNT": "2000"},
+        objects=(TestObject(number=1, name="car", attributes={"VEHSPD": "0"}),
+                 TestObject(number=2, name="mdb", attributes={"VEHSPD": "54", "CRBANG": "27"})))
+    assert header_of(test) == {"TSTCFN": "ITV", "IMPANG": "270", "IMPPNT": "2000",
+                               "VEHSPD": "0", "OTHER_VEHSPD": "54", "CRBANG": "27"}
+    sc = scene_from_test(test, CAR, other=MDB)
+    same = scene_from_nhtsa({"TSTCFN": "ITV", "IMPANG": 270, "IMPPNT": 2000, "VEHSPD": 0,
+                             "OTHER_VEHSPD": 54, "CRBANG": 27}, CAR, other=MDB)
+    assert isinstance(sc, VehicleImpact3D)
+    assert (sc.b_heading, sc.crab_a, sc.b_offset, sc.speed_a) == pytest.approx(
+        (same.b_heading, same.crab_a, same.b_offset, same.speed_a))

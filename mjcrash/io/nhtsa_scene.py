@@ -53,8 +53,9 @@ from collections.abc import Mapping
 
 from ..model.barriers import Pole, RigidWall
 from ..model.planar import BarrierImpact3D, Vehicle3D, VehicleImpact3D
+from .testdata import TestData
 
-__all__ = ["scene_from_nhtsa", "wrap_deg"]
+__all__ = ["header_of", "scene_from_nhtsa", "scene_from_test", "wrap_deg"]
 
 KPH = 1.0 / 3.6
 
@@ -151,3 +152,39 @@ def scene_from_nhtsa(header: Mapping[str, object], vehicle: Vehicle3D,
                                speed_b=speed_b * KPH, heading=heading, offset=y_b,
                                crab_a=crab, **common)
     raise ValueError(f"NHTSA header TSTCFN = {config!r}: mapped are VTB, VTV and ITV")
+
+
+def header_of(test: TestData, test_vehicle: int = 1) -> dict[str, str]:
+    """The header fields :func:`scene_from_nhtsa` reads, from a test read by
+    :func:`mjcrash.io.read_nhtsa`: TSTCFN, IMPANG, OFFSET and IMPPNT from its TEST
+    record, BARSHP, BARANG and BARDIA from its first BARRIER record, VEHSPD from the
+    vehicle record numbered ``test_vehicle`` (VEHNO) and, where there is another
+    vehicle (the striker of a VTV or ITV test), its VEHSPD as OTHER_VEHSPD and its
+    CRBANG. Fields the test lacks are left out (the mapping's defaults apply)."""
+    a = test.attributes
+    out = {key: a[f"TEST.{key}"] for key in ("TSTCFN", "IMPANG", "OFFSET", "IMPPNT")
+           if f"TEST.{key}" in a}
+    out.update({key: a[f"BARRIER.1.{key}"] for key in ("BARSHP", "BARANG", "BARDIA")
+                if f"BARRIER.1.{key}" in a})
+    numbers = [o.number for o in test.objects]
+    if test_vehicle not in numbers:
+        raise ValueError(f"header_of: test_vehicle = {test_vehicle!r}: test "
+                         f"{test.test_number} has vehicles {numbers}")
+    for o in test.objects:
+        if o.number == test_vehicle:
+            if "VEHSPD" in o.attributes:
+                out["VEHSPD"] = o.attributes["VEHSPD"]
+        else:
+            if "VEHSPD" in o.attributes:
+                out["OTHER_VEHSPD"] = o.attributes["VEHSPD"]
+            if "CRBANG" in o.attributes:
+                out["CRBANG"] = o.attributes["CRBANG"]
+    return out
+
+
+def scene_from_test(test: TestData, vehicle: Vehicle3D, other: Vehicle3D | None = None, *,
+                    test_vehicle: int = 1, **kwargs) -> BarrierImpact3D | VehicleImpact3D:
+    """:func:`scene_from_nhtsa` of a test read by :func:`mjcrash.io.read_nhtsa`
+    (:func:`header_of`), titled by the test; ``kwargs`` as there."""
+    kwargs.setdefault("title", f"NHTSA {test.test_number}: {test.title}".rstrip(": "))
+    return scene_from_nhtsa(header_of(test, test_vehicle), vehicle, other, **kwargs)
