@@ -303,3 +303,29 @@ def test_3d_summary_prints_each_damaged_row_with_its_crash3_profile() -> None:
     for d, line in zip(damaged, lines, strict=True):
         profile = ", ".join(f"{1e3 * c:.0f}" for c in d.profile)
         assert f"C1..C6 {profile} mm" in line, line
+
+
+def test_nhtsa_scene_writes_the_tests_3d_scene(tmp_path, capsys) -> None:
+    """mjcrash nhtsa-scene: NHTSA 10146's header and the built-in 3D car -> a barrier_3d
+    scene file at the test's speed into a full-width wall; a 1-D vehicle is refused by
+    its flag, and nothing is written."""
+    from shared_data import NHTSA_10146
+
+    from mjcrash.io import scenefile
+    from mjcrash.model import RigidWall
+
+    if not NHTSA_10146.is_dir():
+        pytest.skip("NHTSA test 10146 not available")
+    out = tmp_path / "t.toml"
+    assert cli.main(["nhtsa-scene", str(NHTSA_10146), "--vehicle", "wall_3d_56kph",
+                     "--out", str(out), "--duration", "120"]) == 0
+    sc = scenefile.load(out)
+    assert sc.kind == "barrier_3d" and isinstance(sc.barrier, RigidWall)
+    assert sc.speed == pytest.approx(57.09 / 3.6) and sc.duration == pytest.approx(0.12)
+    assert sc.vehicle == scenes.load("wall_3d_56kph").vehicle
+    bad = tmp_path / "bad.toml"
+    assert cli.main(["nhtsa-scene", str(NHTSA_10146), "--vehicle", "frontal_56kph",
+                     "--out", str(bad)]) == 2
+    assert "--vehicle frontal_56kph: a rigid_barrier scene has no 3D vehicle" in \
+        capsys.readouterr().err
+    assert not bad.exists()

@@ -1,4 +1,4 @@
-"""Command line: ``mjcrash run | demo | replay | scenes | sweep | fit | validate``.
+"""Command line: ``mjcrash run | demo | replay | scenes | sweep | fit | nhtsa-scene | validate``.
 
 One module per command (``add_parsers`` adds its subcommand, its ``*_command`` runs it);
 :mod:`.text` formats what is printed. This module imports nothing heavy: each command
@@ -15,10 +15,10 @@ from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import SimulationError
-from . import fit, replay, run, scenes, sweep, validate
+from . import fit, nhtsa, replay, run, scenes, sweep, validate
 from .common import UsageError
 
-COMMANDS = (run, replay, scenes, sweep, fit, validate)
+COMMANDS = (run, replay, scenes, sweep, fit, nhtsa, validate)
 
 
 def parser() -> argparse.ArgumentParser:
