@@ -329,3 +329,8 @@ def test_nhtsa_scene_writes_the_tests_3d_scene(tmp_path, capsys) -> None:
     assert "--vehicle frontal_56kph: a rigid_barrier scene has no 3D vehicle" in \
         capsys.readouterr().err
     assert not bad.exists()
+    assert cli.main(["nhtsa-scene", str(NHTSA_10146), "--vehicle", "wall_3d_56kph",
+                     "--other", "car_to_car_offset_50kph", "--out", str(bad)]) == 2
+    assert "is VTB (a vehicle into a barrier or pole): there is no striking vehicle" in \
+        capsys.readouterr().err
+    assert not bad.exists()

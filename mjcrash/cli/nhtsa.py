@@ -31,6 +31,13 @@ def nhtsa_scene_command(args: argparse.Namespace) -> int:
         from dataclasses import replace
         other = replace(other, vehicle=replace(other.vehicle, name=f"{other.name}_striker"))
     test = read_nhtsa(args.test_dir)
+    config = test.configuration.strip().upper()
+    if config == "VTB" and other is not None:
+        raise UsageError(f"--other {args.other}: test {test.test_number} is VTB (a vehicle "
+                         "into a barrier or pole): there is no striking vehicle to give")
+    if config in ("VTV", "ITV") and other is None:
+        raise UsageError(f"test {test.test_number} is {config}: give the striking vehicle "
+                         "or moving barrier with --other SCENE")
     sc = scene_from_test(test, vehicle, other, test_vehicle=args.test_vehicle,
                          duration=args.duration / 1e3)
     scenefile.dump(sc, args.out)
