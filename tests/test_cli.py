@@ -7,6 +7,7 @@ import subprocess
 import sys
 
 import pytest
+from shared_data import NHTSA_10146  # noqa: E402
 
 from mjcrash import cli, scenes
 from mjcrash.result import Result
@@ -305,17 +306,14 @@ def test_3d_summary_prints_each_damaged_row_with_its_crash3_profile() -> None:
         assert f"C1..C6 {profile} mm" in line, line
 
 
+@pytest.mark.skipif(not NHTSA_10146.is_dir(), reason="NHTSA test 10146 not available")
 def test_nhtsa_scene_writes_the_tests_3d_scene(tmp_path, capsys) -> None:
     """mjcrash nhtsa-scene: NHTSA 10146's header and the built-in 3D car -> a barrier_3d
     scene file at the test's speed into a full-width wall; a 1-D vehicle is refused by
     its flag, and nothing is written."""
-    from shared_data import NHTSA_10146
-
     from mjcrash.io import scenefile
     from mjcrash.model import RigidWall
 
-    if not NHTSA_10146.is_dir():
-        pytest.skip("NHTSA test 10146 not available")
     out = tmp_path / "t.toml"
     assert cli.main(["nhtsa-scene", str(NHTSA_10146), "--vehicle", "wall_3d_56kph",
                      "--out", str(out), "--duration", "120"]) == 0
