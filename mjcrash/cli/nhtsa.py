@@ -4,6 +4,7 @@ NHTSA test's header (:func:`mjcrash.io.nhtsa_scene.scene_from_test`)."""
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 
 
 def _vehicle3d(scene: str, flag: str):
@@ -28,7 +29,6 @@ def nhtsa_scene_command(args: argparse.Namespace) -> int:
     vehicle = _vehicle3d(args.vehicle, "--vehicle")
     other = _vehicle3d(args.other, "--other") if args.other else None
     if other is not None and other.name == vehicle.name:
-        from dataclasses import replace
         other = replace(other, vehicle=replace(other.vehicle, name=f"{other.name}_striker"))
     test = read_nhtsa(args.test_dir)
     config = test.configuration.strip().upper()

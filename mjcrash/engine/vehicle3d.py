@@ -92,7 +92,7 @@ import numpy as np
 
 from ..model import CELL_Z, AnyElement, Belt, Vehicle3D
 from ..model.layout import VehiclePose
-from ..model.outline import CAPSULE_RADIUS, Cell, corner_setback
+from ..model.outline import CAPSULE_RADIUS, Cell, along_row, corner_setback
 from ..model.wheel import WheelLump
 from .spec import PendingElement, block_size, box_inertia
 
@@ -299,15 +299,6 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
                         riders=riders, cells=cells, tyres=tyres, wheels=wheels)
 
 
-def _row_span(cell: Cell, row: list[Cell]) -> tuple[float, float, float]:
-    """(the cell's centre, the row's two ends) as coordinates along the cell's tangent."""
-    tx, ty = cell.tangent
-    along = [c.centre[0] * tx + c.centre[1] * ty for c in row]
-    here = cell.centre[0] * tx + cell.centre[1] * ty
-    return (here, min(a - 0.5 * c.width for a, c in zip(along, row, strict=True)),
-            max(a + 0.5 * c.width for a, c in zip(along, row, strict=True)))
-
-
 def _axis_ends(veh: Vehicle3D, cell: Cell, row: list[Cell], lo: float, hi: float,
                r: float) -> tuple[tuple[float, float], tuple[float, float]]:
     """The (x, y) ends of a cell's capsule axis in its body's frame (whose origin lies
@@ -323,7 +314,7 @@ def _axis_ends(veh: Vehicle3D, cell: Cell, row: list[Cell], lo: float, hi: float
     radius = veh.outline.corner_radius
     if radius <= 0.0:
         return (lo * tx, lo * ty), (hi * tx, hi * ty)
-    here, row_lo, row_hi = _row_span(cell, row)
+    here, row_lo, row_hi = along_row(cell, row)
     meet = radius - (radius - r) / math.sqrt(2.0)
     first, last = row_lo + meet - here, row_hi - meet - here
     lo, hi = min(max(lo, first), last), max(min(hi, last), first)
@@ -349,7 +340,7 @@ def _flanks(body: mujoco.MjsBody, veh: Vehicle3D, cell: Cell, row: list[Cell],
         return []
     nx, ny = cell.normal
     tx, ty = cell.tangent
-    here, row_lo, row_hi = _row_span(cell, row)
+    here, row_lo, row_hi = along_row(cell, row)
     row_lo += veh.outline.corner_radius
     row_hi -= veh.outline.corner_radius
     names = []

@@ -51,6 +51,7 @@ class are used.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, fields, replace
 from typing import ClassVar, Literal
 
@@ -62,6 +63,7 @@ __all__ = [
     "CAPSULE_RADIUS",
     "Cell",
     "CellCrush",
+    "along_row",
     "HOLD",
     "held",
     "Outline",
@@ -346,6 +348,15 @@ def _nonnegative(owner: str, name: str, value: object) -> float:
     if v < 0.0:
         _fail(owner, name, value, "must be >= 0")
     return v
+
+
+def along_row(cell: Cell, row: Sequence[Cell]) -> tuple[float, float, float]:
+    """m, (the cell's centre, its row's two ends) as coordinates along the cell's
+    tangent: the frame in which :func:`corner_setback` measures from a row's end."""
+    tx, ty = cell.tangent
+    along = [(c.centre[0] * tx + c.centre[1] * ty, c.width) for c in row]
+    return (cell.centre[0] * tx + cell.centre[1] * ty,
+            min(a - 0.5 * w for a, w in along), max(a + 0.5 * w for a, w in along))
 
 
 def corner_setback(along: float, radius: float) -> float:

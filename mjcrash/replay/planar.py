@@ -26,7 +26,7 @@ from ..model import (
     Vehicle3D,
 )
 from ..model import layout as planar_layout
-from ..model.outline import corner_setback
+from ..model.outline import along_row, corner_setback
 from ..result import Result
 from .crush import front_names, front_y, parallel_groups, path_crush
 from .eventlog import Event, planar_events
@@ -59,13 +59,8 @@ def outline_points(result: Result, v3: Vehicle3D, idx: np.ndarray
     rest, moved = [], []
     for cell in v3.cells:
         nx, ny = cell.normal
-        tx, ty = cell.tangent
-        row = v3.row(cell.row)
-        along = [(c.centre[0] * tx + c.centre[1] * ty, c.width) for c in row]
-        here = cell.centre[0] * tx + cell.centre[1] * ty
-        end = min(here - min(a - 0.5 * w for a, w in along),
-                  max(a + 0.5 * w for a, w in along) - here)
-        back = corner_setback(end, radius)
+        here, row_lo, row_hi = along_row(cell, v3.row(cell.row))
+        back = corner_setback(min(here - row_lo, row_hi - here), radius)
         rest.append((cell.centre[0] - v3.cg_front - back * nx, cell.centre[1] - back * ny))
         move = -result[f"{v3.name}/{cell.name}/crush"][idx][:, None] * np.array([nx, ny])
         if cell.carrier:
