@@ -19,7 +19,7 @@ setup(
             "mjcrash._elements",
             sources=["mjcrash/plugin/elements.c"],
             include_dirs=[os.path.join(MUJOCO_DIR, "include")],
-            extra_compile_args=["-O2", "-std=c11", "-Wall", "-Wextra", "-Wno-unused-parameter", "-Werror"],
+            extra_compile_args=["-O2", "-std=c11", "-ffp-contract=off", "-Wall", "-Wextra", "-Wno-unused-parameter", "-Werror"],
             extra_link_args=[LIBMUJOCO, "-Wl,-rpath,$ORIGIN/../mujoco"],
         )
     ]

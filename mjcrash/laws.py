@@ -73,7 +73,9 @@ CONTACT, RETRACTOR, FRICTION, PULSE_FIELD = 10, 11, 12, 13  # 8, 9: no laws (9: 
 #: k_u, F = max(k_u (x - d_p), -hold F_m) < 0, instead of falling to zero, so a dent
 #: stays a dent against small forces (inertia) but is pulled out by large ones; an
 #: element whose class has ``holds_set = True`` (the 3D outline's cells) packs as it,
-#: with its ``hold`` fraction appended
+#: with its ``hold`` fraction and stop damping appended. Out past its undeformed place
+#: (x < 0) it also pushes back in, F += k_u x + c_s v (:func:`held_stop`): the cell's
+#: elastic rest stop, in place of a rigid joint limit
 HELD_CRUSH = 14
 PULSE_TESW, PULSE_HALFSINE, PULSE_SINE, PULSE_TABLE = 1, 2, 3, 4
 NSTATE = 2
@@ -90,7 +92,7 @@ def pack(element: Element) -> np.ndarray:
     Layouts (index: meaning):
       crush:          0 kind, 1 k_u, 2 n, 3 gap, 4 loading damping, 5 npts,
                       6.. d[npts], then F[npts]
-      held_crush:     as crush (kind 14), then hold
+      held_crush:     as crush (kind 14), then hold, stop damping c_s
       kelvin_contact: 0 kind, 1 k, 2 c
       maxwell:        0 kind, 1 k, 2 c, 3 contact (0/1)
       standard_solid: 0 kind, 1 k1, 2 k2, 3 c, 4 form (1/2), 5 contact (0/1)
@@ -102,7 +104,7 @@ def pack(element: Element) -> np.ndarray:
         d = [p[0] for p in element.loading]
         f = [p[1] for p in element.loading]
         held = bool(getattr(element, "holds_set", False))
-        tail = [float(element.hold)] if held else []
+        tail = [float(element.hold), float(element.stop_damping)] if held else []
         return np.array(
             [HELD_CRUSH if held else CRUSH, element.unloading_stiffness,
              element.unloading_exponent, element.gap, element.loading_damping, len(d), *d, *f,
@@ -279,6 +281,18 @@ def _crush_hold(p: np.ndarray, dm: float) -> float:
     return p[6 + 2 * n] * _crush_load(p, dm)
 
 
+def held_stop(p: np.ndarray, x: float, v: float) -> float:
+    """The rest stop of a held crush law (N): k_u x + c_s v out past the undeformed place
+    (x < 0; c_s the law's last number), else 0. The structure round a cell is as stiff
+    pulled out as it is unloading, so a cell that its inertia presses outward stands off
+    its place by F / k_u instead of resting on a rigid limit, whose constraint row every
+    such cell would add to every step's solve; c_s settles the ringing the impact sets
+    off on the stop."""
+    if x >= 0.0:
+        return 0.0
+    return float(p[1] * x + p[7 + 2 * int(p[5])] * v)
+
+
 def _crush_set(p: np.ndarray, dm: float) -> float:
     """Permanent set d_p (m, beyond the gap) of a crush law after a maximum crush dm."""
     fm = _crush_load(p, dm)
@@ -314,17 +328,19 @@ def force(p: np.ndarray, x: float, v: float, state: Sequence[float], t: float = 
         if kind == HELD_CRUSH:
             dp = _crush_set(p, dm)
             if xe < dp:
-                return float(max(p[1] * (xe - dp), -_crush_hold(p, dm)))
+                return float(max(p[1] * (xe - dp), -_crush_hold(p, dm))) + held_stop(p, x, v)
         elif xe < 0.0:
             return 0.0
         if xe >= dm:
             f = _crush_load(p, xe)
             if v > 0.0:
                 f += p[4] * v
-            return f
-        f = _crush_unload(p, xe, dm)
-        if v > 0.0 and xe >= dm - tol:  # on the envelope within the state's error
-            f += p[4] * v
+        else:
+            f = _crush_unload(p, xe, dm)
+            if v > 0.0 and xe >= dm - tol:  # on the envelope within the state's error
+                f += p[4] * v
+        if kind == HELD_CRUSH:
+            f += held_stop(p, x, v)
         return f
     if kind == KELVIN_CONTACT:
         if x < 0.0:  # in contact from x = 0: a closing impact starts at F = c v
@@ -514,7 +530,8 @@ def elastic_energy(p: np.ndarray, x: np.ndarray, s: np.ndarray) -> np.ndarray:
             pull = p[6 + 2 * int(p[5])] * fm
             u = np.maximum(dp - xe, 0.0)
             ue = np.minimum(u, pull / p[1])
-            energy = energy + 0.5 * p[1] * ue ** 2 + pull * (u - ue)
+            energy = energy + 0.5 * p[1] * ue ** 2 + pull * (u - ue) + \
+                0.5 * p[1] * np.minimum(x, 0.0) ** 2  # and its rest stop (held_stop)
         return energy
     if kind == KELVIN_CONTACT:
         return 0.5 * p[1] * np.maximum(x, 0.0) ** 2

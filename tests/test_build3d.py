@@ -16,6 +16,7 @@ from mjcrash.engine import TYRE_SLIP, BuiltModel3D, build, build3d
 from mjcrash.engine.build_planar import UNLOADING_MARGIN
 from mjcrash.engine.plugin import ensure_plugin_loaded
 from mjcrash.engine.spec import add_plugin_actuator
+from mjcrash.engine.vehicle3d import STOP_BACKSTOP
 from mjcrash.model import (
     BarrierImpact3D,
     DeformableBarrier,
@@ -49,8 +50,13 @@ def test_dispatch_planar_joints_and_cell_slides() -> None:
     (vs,) = built.vehicles
     for slot in vs.cells:
         j = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"car/{slot.cell.name}")
-        assert m.jnt_limited[j] and tuple(m.jnt_range[j]) == (0.0, slot.cell.depth), \
-            f"{slot.cell.name}: crush from 0 to its hard stop"
+        row_end = slot.cell.index in (0, len(CAR.row(slot.cell.row)) - 1)
+        own = CAR.cell_elements(slot.cell)
+        held_in = bool(own) and all(getattr(e, "holds_set", False) for e in own)
+        lower = -STOP_BACKSTOP if held_in and not row_end else 0.0
+        assert m.jnt_limited[j] and tuple(m.jnt_range[j]) == (lower, slot.cell.depth), \
+            f"{slot.cell.name}: crush up to its hard stop, and out to the backstop only " \
+            "where its laws all hold it in place (held_stop), away from the corners"
         n = slot.cell.normal
         assert np.allclose(m.jnt_axis[j][:2], (-n[0], -n[1])), "slides inward along its normal"
         # the capsule's outer surface is the outline: its axis r inside the cell's face

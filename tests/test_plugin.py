@@ -15,6 +15,7 @@ law itself against its closed form.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 import zlib
@@ -28,6 +29,7 @@ import pytest
 
 from mjcrash import laws
 from mjcrash.engine import ensure_plugin_loaded, plugin_path
+from mjcrash.model.outline import CellCrush
 from mjcrash.model import (
     Belt,
     Crush,
@@ -230,6 +232,13 @@ def crush(rng: np.random.Generator, npts: int, expo: float = 1.0, gap: bool = Fa
     )
 
 
+def held_crush(rng: np.random.Generator, npts: int, damping: bool = False) -> CellCrush:
+    """A crush law that holds its set (the 3D outline cells'), with a damped rest stop."""
+    c = crush(rng, npts, damping=damping)
+    return CellCrush(**{f.name: getattr(c, f.name) for f in dataclasses.fields(c)},
+                     hold=u(rng, 0.05, 0.3), stop_damping=u(rng, 20.0, 200.0))
+
+
 def kelvin(rng: np.random.Generator) -> Kelvin:
     return Kelvin(name="k", front="barrier", rear="m", k=u(rng, 0.5, 2.0) * KS,
                   c=u(rng, 100.0, 600.0), contact=True)
@@ -297,14 +306,15 @@ def regimes(p: np.ndarray, x: np.ndarray, v: np.ndarray, s: np.ndarray,
     """Names of the regimes the steps (x, v, state before, t) went through."""
     kind = int(p[0])
     seen: set[str] = set()
-    if kind == laws.CRUSH:
+    if kind in (laws.CRUSH, laws.HELD_CRUSH):
         n = int(p[5])
         d_end = p[6 + n - 1]
         for xi, vi, si in zip(x, v, s[:, 0], strict=False):
             xe = xi - p[3]
             if xe < 0:
-                seen.add("separated")
-                continue
+                seen.add("separated" if kind == laws.CRUSH else "past its place (stop)")
+                if kind == laws.CRUSH:
+                    continue
             if xe >= si:
                 seen.add("loading")
                 if xe >= d_end:
@@ -388,6 +398,9 @@ def regimes(p: np.ndarray, x: np.ndarray, v: np.ndarray, s: np.ndarray,
 
 def required(p: np.ndarray) -> set[str]:
     kind = int(p[0])
+    if kind == laws.HELD_CRUSH:
+        return {"past its place (stop)", "loading", "beyond table", "unloading", "reloading",
+                "below permanent set", "all segments"}
     if kind == laws.CRUSH:
         need = {"separated", "loading", "beyond table", "unloading", "reloading",
                 "below permanent set", "all segments"}
@@ -506,6 +519,8 @@ CASES: dict[str, tuple[Callable[[np.random.Generator], np.ndarray], str]] = {
     "crush power n=3.5 gap damping 6pt": (
         lambda r: laws.pack(crush(r, 6, expo=3.5, gap=True, damping=True)), "one"),
     "crush linear damping 3pt": (lambda r: laws.pack(crush(r, 3, damping=True)), "two"),
+    "held_crush 3pt": (lambda r: laws.pack(held_crush(r, 3)), "one"),
+    "held_crush damping 5pt": (lambda r: laws.pack(held_crush(r, 5, damping=True)), "two"),
     "kelvin_contact": (lambda r: laws.pack(kelvin(r)), "two"),
     "maxwell bilateral": (lambda r: laws.pack(maxwell(r, False)), "two"),
     "maxwell contact": (lambda r: laws.pack(maxwell(r, True)), "one"),

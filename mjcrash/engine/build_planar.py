@@ -20,8 +20,9 @@ says. MuJoCo contact is a
 near-rigid barrier here, not a crush spring: solref = (tau, 1) is mass-scaled
 (critically damped, time constant tau), solimp = (0.995, 0.995, 0.001), so a cell's
 penetration under a force F is about 0.005 tau^2 F / m_cell (a fraction of a
-millimetre); the crush law is in the cell behind. The cells' hard stops and the face
-strips' limits use the same solref and solimp.
+millimetre); the crush law is in the cell behind. The cells' joint limits (their hard
+stops, and the rigid rest stops of :mod:`mjcrash.engine.vehicle3d`) and the face strips'
+limits use the same solref and solimp.
 
 Timestep (the engine's rule h * omega_max <= 0.1, :mod:`mjcrash.engine.timestep`):
 omega_max is the larger of (a) the highest natural frequency of the model with every

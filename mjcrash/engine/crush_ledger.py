@@ -125,7 +125,9 @@ def _crush_elastic(x: np.ndarray, state: np.ndarray, work: np.ndarray,
         pull = hold * fm
         u = np.maximum(dph - xe, 0.0)
         ue = np.minimum(u, pull / ku)
-        elastic = elastic + np.where(held, 0.5 * ku * ue ** 2 + pull * (u - ue), 0.0)
+        stop = np.minimum(x, 0.0)  # out past the undeformed place: the rest stop
+        elastic = elastic + np.where(held, 0.5 * ku * ue ** 2 + pull * (u - ue) +
+                                     0.5 * ku * stop ** 2, 0.0)
     absorbed = work - elastic
     return elastic, absorbed, dm, fm
 

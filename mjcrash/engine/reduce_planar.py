@@ -49,8 +49,9 @@ Channels (SI, rad) added to the 1-D ones:
 
 Energy ledger: ``energy/kinetic`` (centred velocities, every body), ``/elastic`` and
 ``/absorbed`` (elements, beams, barrier face), ``/contact`` (energy taken by the
-contact constraints and the cells' stops: minus the trapezoid quadrature of
-qfrc_constraint . v), ``/tyres`` (energy taken by tyre friction, likewise),
+contact constraints and the cells' rigid stops: minus the trapezoid quadrature of
+qfrc_constraint . v; a cell's elastic rest stop is part of its law, in ``/elastic`` and
+``/absorbed``), ``/tyres`` (energy taken by tyre friction, likewise),
 ``/external`` = -(contact + tyres) (the work of the forces from outside the
 structures) and ``/balance`` = initial kinetic + external - (kinetic + elastic +
 absorbed); ``/lag`` the work of the dampers' half-step velocity lag (every 3D damper

@@ -12,8 +12,9 @@ Bodies and joints (names prefixed ``<veh>/``):
   (:mod:`mjcrash.model.outline`), a light body (a child of the root, or, for the side cells
   in the crush zones, of the corner cell they ride on) on a slide along its row's
   *inward* normal
-  (qpos = the cell's crush, range [0, travel]: 0 is its undeformed place, travel its
-  hard stop), carrying a capsule that lies along the row just inside the outline, so
+  (qpos = the cell's crush, 0 its undeformed place, up to its travel, the hard stop;
+  see "Rest stops" below), carrying a capsule that lies along the row just inside the
+  outline, so
   the capsule's surface is the (dented) outline; neighbouring capsules meet with
   rounded ends, so a partner sliding along the outline rides over a step instead of
   catching on a square edge;
@@ -33,6 +34,24 @@ it along that cell's row, which no law resists: the outlines interlock (in
 ``oblique_low_overlap_56kph`` without flanks single contacts carry 8 to 49 kN that way
 for 35 ms and 358 kN at once), and whether a glancing impact catches or slides off then
 depends on where the grooves' ends fall, i.e. on the cell width.
+
+Rest stops: what keeps a cell from moving out past its undeformed place. A cell whose
+laws all hold their set (side and rear cells: one CRASH3 law to the body) is held there
+by its law's elastic stop (:func:`mjcrash.laws.held_stop`: the unloading stiffness,
+damped at :data:`~mjcrash.model.outline.STOP_DAMPING_RATIO` on the cell's mass), its
+joint's lower limit only a backstop at -STOP_BACKSTOP. The others keep a rigid limit at
+0: the front cells, whose laws to the riders (the engine stack) push them out with
+forces the body must carry rigidly (an elastic stop let them out by up to 10 mm in
+``small_overlap_64kph``), and each row's end cells, which a contact on the next row's
+corner pushes along their slide with its friction (an elastic stop there is a tangential
+spring: the sticking case of tests/test_impact3d.py then misses planar impact theory's
+change of yaw rate by 2.4 %, against 1.3 % with the rigid stop). Why not rigid
+everywhere: an idle cell pressed outward by the car's deceleration or yaw rests on its
+limit, and each such limit is a row of the constraint solve every step
+(``car_to_car_offset_50kph``: 163 rows a step, 112 of them limits, with rigid stops
+everywhere; the rows per step of each scene are in ``analysis/bench_3d.py``). The
+elastic stop lets an idle cell stand off its place by its inertial load over k_u: at
+most 0.1 mm in the built-in scenes.
 
 Groove flanks (``Outline.flank_slope`` > 0; off by default): each front and rear cell
 carries, at each end it shares with a neighbour, a capsule (``<row><j>/flank_lo``,
@@ -103,6 +122,11 @@ __all__ = ["CellSlot", "TYRE_SLIP", "VehicleParts", "WheelSlot", "add_vehicle", 
 TYRE_SLIP = 0.1
 #: a cell capsule's axis stops this many radii short of the cell's edges
 INSET = 0.5
+#: m, how far out past its undeformed place a cell whose law holds its set may go
+#: before a rigid backstop: its law's elastic rest stop (:func:`mjcrash.laws.held_stop`)
+#: holds it in place, so the joint's lower limit is only a backstop, and an idle cell
+#: adds no limit row to the constraint solve
+STOP_BACKSTOP = 0.05
 #: the rows whose cells carry groove flanks (see the module docstring)
 FLANK_ROWS = ("front", "rear")
 
@@ -230,8 +254,12 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
                                                 CELL_Z if not cell.carrier else 0.0])
         bodies[cell.name] = (body, anchor)
         inertia = _rigid_body(body, cell.mass, (2 * r + 1e-3, cell.width, 2 * r + 1e-3))
+        laws_of_cell = veh.cell_elements(cell)
+        corner = cell.index in (0, len(veh.row(cell.row)) - 1)
+        held_in = not corner and bool(laws_of_cell) and all(
+            getattr(e, "holds_set", False) for e in laws_of_cell)
         body.add_joint(name=jname, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[-nx, -ny, 0.0],
-                       range=[0.0, cell.depth])
+                       range=[-STOP_BACKSTOP if held_in else 0.0, cell.depth])
         tx, ty = cell.tangent
         # the capsule's axis stops INSET r short of the cell's edges (r at the row's
         # ends, so the rounded end stays inside the outline)

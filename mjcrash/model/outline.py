@@ -268,6 +268,19 @@ class Cell:
 
 #: the pull a held cell law can give below its set, as a fraction of its peak force
 HOLD = 0.01
+#: damping ratio of a held cell law's rest stop on its cell's mass (:func:`stop_damping`).
+#: The plugin applies it explicitly, at the step's start: with the stop's stiffness
+#: the unloading stiffness, which the timestep rule holds to h omega <= 1, semi-implicit
+#: Euler's amplification stays below 0.71 per step at 0.5 (it passes 1 beyond
+#: h omega = 0.83 at a ratio of 1)
+STOP_DAMPING_RATIO = 0.5
+
+
+def stop_damping(unloading_stiffness: float, mass: float) -> float:
+    """N s/m, the rest stop's damper of a held law of ``unloading_stiffness`` (N/m) on a
+    cell of ``mass`` (kg): STOP_DAMPING_RATIO of critical, so that an idle cell set
+    ringing on its stop by the impact settles in a few cycles."""
+    return 2.0 * STOP_DAMPING_RATIO * math.sqrt(unloading_stiffness * mass)
 
 
 @dataclass(frozen=True)
@@ -277,13 +290,19 @@ class CellCrush(Crush):
     instead of falling to zero, so that a dented cell stays dented against small loads
     (its own inertia) rather than drifting back out with no force on it, while a pull
     beyond ``hold`` F_m (an engine springing forward into a dented front) draws it out.
-    Loading, unloading and reloading are Crush's. The laws between an outline cell and
-    its vehicle's body are of this kind.
+    Out past its undeformed place (d < 0) it also pushes back in, F += k_u d + c_s v
+    (:func:`mjcrash.laws.held_stop`): the cell's elastic rest stop, as stiff pulled out
+    as unloading, in place of a rigid joint limit, whose constraint row every idle cell
+    pressed outward by its inertia added to each step's solve (where the builder uses
+    it, see :mod:`mjcrash.engine.vehicle3d`). Loading, unloading and reloading are
+    Crush's. The laws between an outline cell and its vehicle's body are of this kind.
 
     hold: the largest pull below the set as a fraction of the peak force F_m (> 0).
+    stop_damping: c_s (N s/m, >= 0), the rest stop's damper (:func:`stop_damping`).
     """
 
     hold: float = HOLD
+    stop_damping: float = field(default=0.0, metadata=quantity("damping"))
     kind: ClassVar[str] = "held_crush"
     holds_set: ClassVar[bool] = True
 
@@ -293,11 +312,20 @@ class CellCrush(Crush):
                 not 0.0 < self.hold <= 1.0:
             _fail(self.owner, "hold", self.hold, "must be in (0, 1] (a fraction of F_m)")
         object.__setattr__(self, "hold", float(self.hold))
+        c = self.stop_damping
+        if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c) \
+                or c < 0.0:
+            _fail(self.owner, "stop_damping", c, "must be a finite number >= 0 (N s/m)")
+        object.__setattr__(self, "stop_damping", float(c))
 
 
-def held(e: Crush) -> CellCrush:
-    """The same law as ``e``, holding its permanent set (see :class:`CellCrush`)."""
-    return CellCrush(**{f.name: getattr(e, f.name) for f in fields(e)})
+def held(e: Crush, mass: float | None = None) -> CellCrush:
+    """The same law as ``e``, holding its permanent set (see :class:`CellCrush`); with
+    ``mass`` (kg, its cell's), its rest stop damped by :func:`stop_damping`."""
+    c = 0.0 if mass is None else stop_damping(e.unloading_stiffness, mass)
+    values = {f.name: getattr(e, f.name) for f in fields(e)}
+    values["stop_damping"] = c
+    return CellCrush(**values)
 
 
 def crash3_residual(crush: float, stiffness: Crash3Stiffness) -> float:

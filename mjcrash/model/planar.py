@@ -58,7 +58,16 @@ from .checks import positive as _positive
 from .checks import valid_name as _name
 from .elements import BARRIER, SLED, AnyElement, Crush
 from .meta import COUNT, FLAG, INERTIA, TEXT, quantity, series
-from .outline import ROWS, Cell, Outline, cell_law, held, row_cells, scaled_element
+from .outline import (
+    ROWS,
+    Cell,
+    Outline,
+    cell_law,
+    held,
+    row_cells,
+    scaled_element,
+    stop_damping,
+)
 from .scenario import Scenario
 from .vehicle import Vehicle
 from .wheel import Wheel, WheelLump, wheel_law
@@ -447,7 +456,7 @@ class Vehicle3D:
                 c = replace(c, front=front, rear=rear)
                 if isinstance(c, Crush) and c.gap == 0.0 and front == cell.name and \
                         rear == self.body_mass:
-                    c = held(c)
+                    c = held(c, cell.mass)
                 out.append(c)
             return tuple(out)
         stiffness = (self.outline.rear_stiffness() if cell.row == "rear"
@@ -456,7 +465,8 @@ class Vehicle3D:
         law = cell_law("crush", stiffness, cell.width, cell.factor, self.outline.unloading,
                        knee=self.outline.side_depth if side else None,
                        knee_factor=self.outline.cabin_factor if side else 1.0)
-        return (replace(law, front=cell.name, rear=self.body_mass),)
+        return (replace(law, front=cell.name, rear=self.body_mass,
+                        stop_damping=stop_damping(law.unloading_stiffness, cell.mass)),)
 
     def outline_polygon(self) -> tuple[tuple[float, float], ...]:
         """The footprint in the vehicle frame (m), counterclockwise: the rectangle, its

@@ -106,7 +106,7 @@ static int required_size(const mjtNum* p, int size, char* msg, size_t nmsg) {
                  kind == CRUSH ? "crush" : "contact", p[5]);
         return 0;
       }
-      need = 6 + 2 * (int)p[5] + (kind == HELD_CRUSH ? 1 : 0);
+      need = 6 + 2 * (int)p[5] + (kind == HELD_CRUSH ? 2 : 0);
       break;
     case RETRACTOR:
       need = 11;
@@ -311,6 +311,15 @@ static const mjtNum* instance_params(const mjModel* m, mjData* d, int instance, 
 
 //---------------------------------- laws (laws.py) ----------------------------------------------
 
+// the rest stop of a held crush law (laws.held_stop): k_u x + c_s v out past the
+// undeformed place (x < 0), c_s the law's last number
+static double held_stop(const mjtNum* p, double x, double v) {
+  if (x >= 0.0) {
+    return 0.0;
+  }
+  return p[1] * x + p[7 + 2 * (int)p[5]] * v;
+}
+
 // loading curve F(x), x >= 0 beyond the gap; beyond the table its last slope, whatever
 // its sign, down to zero force (_crush_load)
 static double crush_load(const mjtNum* p, double x) {
@@ -484,21 +493,25 @@ static double law_force(const mjtNum* p, double x, double v, const mjtNum* state
         double dp = crush_set(p, dm);
         if (xe < dp) {
           double pull = p[6 + 2 * (int)p[5]] * crush_load(p, dm);
-          return py_max(p[1] * (xe - dp), -pull);
+          return py_max(p[1] * (xe - dp), -pull) + held_stop(p, x, v);
         }
       } else if (xe < 0.0) {
         return 0.0;
       }
+      double f;
       if (xe >= dm) {
-        double f = crush_load(p, xe);
+        f = crush_load(p, xe);
         if (v > 0.0) {
           f += p[4] * v;
         }
-        return f;
+      } else {
+        f = crush_unload(p, xe, dm);
+        if (v > 0.0 && xe >= dm - tol) {  // on the envelope within the state's error
+          f += p[4] * v;
+        }
       }
-      double f = crush_unload(p, xe, dm);
-      if (v > 0.0 && xe >= dm - tol) {  // on the envelope within the state's error
-        f += p[4] * v;
+      if (kind == HELD_CRUSH) {
+        f += held_stop(p, x, v);
       }
       return f;
     }

@@ -370,7 +370,7 @@ def test_held_crush_pulls_back_below_its_set() -> None:
     law = CellCrush(name="c", front="cell", rear="body", loading=LOAD, unloading_stiffness=5e6,
                     hold=0.1)
     p = laws.pack(law)
-    assert len(p) == 6 + 2 * len(LOAD) + 1 and p[-1] == 0.1
+    assert len(p) == 6 + 2 * len(LOAD) + 2 and p[-2] == 0.1 and p[-1] == 0.0
     dm = 0.3
     fm = float(laws.crush_loading(p, dm))
     dp = dm - fm / 5e6
@@ -387,6 +387,31 @@ def test_held_crush_pulls_back_below_its_set() -> None:
     assert e[0] == pytest.approx(work, rel=1e-6), "elastic energy: the work of the pull"
     with pytest.raises(ValueError, match=r"hold = 0\.0: must be in \(0, 1\]"):
         CellCrush(name="c", front="a", rear="b", loading=LOAD, unloading_stiffness=5e6, hold=0.0)
+
+
+def test_held_crush_stop_pushes_back_in_past_the_undeformed_place() -> None:
+    """Out past x = 0 a held crush pushes back in with k_u x + c_s v (undamaged: only
+    that; dented: on top of the capped pull); its elastic energy is the work of the
+    stiffness part; a bad stop damping is refused by name."""
+    ku, cs = 5e6, 300.0
+    law = CellCrush(name="c", front="cell", rear="body", loading=LOAD, unloading_stiffness=ku,
+                    hold=0.1, stop_damping=cs)
+    p = laws.pack(law)
+    assert p[-1] == cs
+    assert laws.force(p, -1e-4, 0.0, [0.0, 0.0]) == pytest.approx(-ku * 1e-4)
+    assert laws.force(p, -1e-4, -0.2, [0.0, 0.0]) == pytest.approx(-ku * 1e-4 - cs * 0.2)
+    assert laws.force(p, 1e-4, -0.2, [0.0, 0.0]) >= 0.0, "no stop inside the outline"
+    dm = 0.3
+    fm = float(laws.crush_loading(p, dm))
+    assert laws.force(p, -1e-3, 0.0, [dm, 0.0]) == pytest.approx(-0.1 * fm - ku * 1e-3), \
+        "a dented cell pulled out past its place: the capped pull and the stop"
+    xs = np.linspace(-2e-3, 0.0, 200001)
+    work = np.trapezoid([-laws.force(p, x, 0.0, [0.0, 0.0]) for x in xs], xs)
+    e = laws.elastic_energy(p, np.array([-2e-3]), np.array([0.0]))
+    assert e[0] == pytest.approx(0.5 * ku * 4e-6, rel=1e-12) == pytest.approx(work, rel=1e-6)
+    with pytest.raises(ValueError, match=r"stop_damping = -1\.0: must be a finite number >= 0"):
+        CellCrush(name="c", front="a", rear="b", loading=LOAD, unloading_stiffness=ku,
+                  stop_damping=-1.0)
 
 
 def test_barrier_layouts_touch_the_vehicle_at_t0() -> None:
