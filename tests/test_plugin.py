@@ -29,7 +29,6 @@ import pytest
 
 from mjcrash import laws
 from mjcrash.engine import ensure_plugin_loaded, plugin_path
-from mjcrash.model.outline import CellCrush
 from mjcrash.model import (
     Belt,
     Crush,
@@ -42,6 +41,7 @@ from mjcrash.model import (
     TablePulse,
     TeswPulse,
 )
+from mjcrash.model.outline import CellCrush
 
 H = 1e-4  # s, timestep
 NSTEP = 3000  # steps per run (0.3 s)
