@@ -23,6 +23,11 @@ interleaved rounds of:
   plugin actuator and plugin instance deleted: bodies, joints, contact, tyres,
   keyframe and timestep unchanged), stepped the same way: bare MuJoCo's rate.
 
+Beside the times, from one run stepped with ``mj_step``: ``rows/step``, the constraint
+rows of the solve per step (contacts and joint limits; mean) and of them ``limits``,
+and ``stand-off``, the farthest a cell with an elastic rest stop
+(:func:`mjcrash.laws.held_stop`) went out past its undeformed place (mm).
+
 Times are CPU seconds of this process (``time.process_time``): the machine is shared
 with other sessions, whose load slows the wall clock far more than this process's own
 CPU time (the load average is printed beside the table; quiet-machine figures are
@@ -78,6 +83,26 @@ def stepper(model: mujoco.MjModel, n: int) -> Callable[[], None]:
     return go
 
 
+def solve_rows(built: BuiltModel3D) -> tuple[float, float, float]:
+    """(constraint rows per step, of them joint limits, the deepest stand-off mm) of
+    one run stepped with mj_step."""
+    m = built.model
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    elastic = [int(m.jnt_qposadr[m.dof_jntid[c.dof]]) for v in built.vehicles for c in v.cells
+               if m.jnt_range[m.dof_jntid[c.dof]][0] < 0.0]
+    rows = limits = 0
+    deepest = 0.0
+    for _ in range(built.nsteps):
+        mujoco.mj_step(m, d)
+        rows += d.nefc
+        limits += int(np.count_nonzero(d.efc_type[:d.nefc] ==
+                                       mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT))
+        if elastic:
+            deepest = min(deepest, float(d.qpos[elastic].min()))
+    return rows / built.nsteps, limits / built.nsteps, -1e3 * deepest
+
+
 def cpu(fn: Callable[[], object]) -> float:
     """CPU seconds of one call."""
     t0 = time.process_time()
@@ -128,7 +153,7 @@ def main() -> int:
                 times[k].append(cpu(measures[k]))
         med = {k: statistics.median(v) for k, v in times.items()}
         rows.append((name, sc.duration, built.timestep, n, built.model.nv, built.model.nu,
-                     cells, built.model.ngeom, med))
+                     cells, built.model.ngeom, med, solve_rows(built)))
     total = time.perf_counter() - started
     load1 = os.getloadavg()
 
@@ -149,11 +174,11 @@ def main() -> int:
         "| scene | duration | timestep | steps N | nv | actuators | cells | geoms | build s "
         "| run s "
         "| simulate s | rollout s | step us/step | bare us/step | step / bare | run / bare "
-        "| run <= 0.5 s |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| run <= 0.5 s | rows/step | limits/step | stand-off mm |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     ok = True
-    for name, dur, h, n, nv, nu, cells, ngeom, med in rows:
+    for name, dur, h, n, nv, nu, cells, ngeom, med, (nrow, nlim, standoff) in rows:
         target = name == TARGET
         passed = med["run"] <= LIMIT_S * dur / 0.2
         ok &= passed or not target
@@ -163,7 +188,8 @@ def main() -> int:
             f"{med['build']:.3f} | {med['run']:.3f} | {med['simulate']:.3f} | "
             f"{med['rollout']:.3f} | {1e6 * med['step'] / n:.0f} | {1e6 * med['bare'] / n:.0f} | "
             f"{med['step'] / med['bare']:.2f} | {med['run'] / med['bare']:.2f} | "
-            f"{('yes' if passed else 'NO') if target else '-'} |")
+            f"{('yes' if passed else 'NO') if target else '-'} | {nrow:.1f} | {nlim:.1f} | "
+            f"{standoff:.3f} |")
     lines += ["", f"200 ms car-to-car run ({TARGET}) within {LIMIT_S} s: "
               + ("yes" if ok else "NO")]
     text = "\n".join(lines) + "\n"
