@@ -44,7 +44,8 @@ coefficients: the side and rear rows' own, the front row's the class front media
 estimate of the kind a reconstruction makes: the front's law is the 1-D model's).
 
 ``Metrics3D.warnings`` lists the crush laws that ran past their loading table's last
-point (:func:`mjcrash.metrics.extension.table_warnings`).
+point (:func:`mjcrash.metrics.extension.table_warnings`) and the rows whose cells were
+pulled out past their undeformed place (:func:`mjcrash.metrics.rest_stop.stop_warnings`).
 """
 
 from __future__ import annotations
@@ -66,6 +67,7 @@ from ..model.outline import ROWS
 from ..result import Result
 from .extension import table_warnings
 from .lumped import Metrics, VehicleMetrics, vehicle_metrics
+from .rest_stop import stop_warnings
 
 __all__ = ["DAMAGE_THRESHOLD", "Metrics3D", "SideDamage", "VehicleMetrics3D", "metrics3d",
            "residual_crush", "row_stiffness", "side_damage", "vehicle_metrics3d"]
@@ -145,7 +147,8 @@ class Metrics3D(Metrics):
     """Metrics of a 3D run. contact_energy, tyre_energy: J taken by the contacts and
     the tyres (the ledger's terms at the end); barrier_absorbed: J absorbed by the
     deformable barrier's face (None for other partners); warnings: crush laws driven
-    past their loading tables (:func:`mjcrash.metrics.extension.table_warnings`)."""
+    past their loading tables (:func:`mjcrash.metrics.extension.table_warnings`) and
+    cells pulled out past their places (:func:`mjcrash.metrics.rest_stop.stop_warnings`)."""
 
     contact_energy: float = 0.0
     tyre_energy: float = 0.0
@@ -320,7 +323,8 @@ def metrics3d(result: Result) -> Metrics3D:
         scenario=sc.kind, energy_balance_error=result.energy_error, initial_kinetic_energy=e0,
         absorbed_energy=float(result["energy/absorbed"][-1]),
         contact_energy=float(result["energy/contact"][-1]),
-        tyre_energy=float(result["energy/tyres"][-1]), warnings=table_warnings(result))
+        tyre_energy=float(result["energy/tyres"][-1]),
+        warnings=table_warnings(result) + stop_warnings(result))
     if isinstance(sc, BarrierImpact3D):
         face = (float(result["barrier/face/absorbed"][-1])
                 if isinstance(sc.barrier, DeformableBarrier) else None)
