@@ -14,7 +14,7 @@ import pytest
 from mjcrash import scenes
 from mjcrash.engine import build, simulate
 from mjcrash.metrics import metrics
-from mjcrash.model import BarrierImpact3D, Outline, RigidWall
+from mjcrash.model import BarrierImpact3D, Outline, Pole, RigidWall
 from mjcrash.model.outline import CAPSULE_RADIUS
 
 from .rest_pose import at_rest
@@ -95,6 +95,33 @@ def test_flanks_meet_the_partner_but_not_its_flanks_nor_their_own_vehicle() -> N
     assert (m.geom_condim[flanks] == m.geom_condim[ca[0]]).all()
     assert np.allclose(m.geom_friction[flanks], m.geom_friction[ca[0]])
     assert np.allclose(m.geom_solref[flanks], m.geom_solref[ca[0]])
+
+
+def test_flanks_meet_a_deformable_face_but_never_a_rigid_shape() -> None:
+    """The flanks meet a deformable barrier's face strips (stepped like a dented
+    outline) but not a wall, pole or block, which has no groove to catch in: a centred
+    pole's notch is the same with flanks as without (a flank it reached would drag the
+    neighbour into the notch)."""
+    def collide(m, g1: int, g2: int) -> bool:
+        return bool(m.geom_contype[g1] & m.geom_conaffinity[g2] or
+                    m.geom_contype[g2] & m.geom_conaffinity[g1])
+
+    odb = scenes.load("odb_r94_56kph")
+    m = build(replace(odb, vehicle=flanked(odb.vehicle))).model
+    names = {g: mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or "" for g in range(m.ngeom)}
+    faces = [g for g, n in names.items() if n.startswith("barrier/face")]
+    rigid = [g for g, n in names.items() if n.startswith("barrier/") and g not in faces]
+    cells = [g for g, n in names.items() if n.startswith("car/") and "/flank_" not in n
+             and m.geom_contype[g]]
+    flanks = flank_geoms(m)
+    assert faces and rigid and flanks and cells
+    assert all(collide(m, f, g) for f in flanks for g in faces), "flanks meet the face"
+    assert not any(collide(m, f, g) for f in flanks for g in rigid), "never a rigid shape"
+    assert all(collide(m, c, g) for c in cells for g in rigid + faces), "the cells meet both"
+    pole = BarrierImpact3D(vehicle=CAR, speed=8.0, barrier=Pole())
+    plain = metrics(simulate(pole)).vehicles[0].crush_profile
+    with_flanks = metrics(simulate(replace(pole, vehicle=flanked(CAR)))).vehicles[0]
+    assert np.array_equal(plain, with_flanks.crush_profile), "the pole's notch: unchanged"
 
 
 def test_a_flat_wall_never_touches_the_flanks() -> None:

@@ -25,7 +25,7 @@ from ..build_lumped import BuiltModel
 ACTDIM = 4
 #: law kinds with a Warp kernel (mjcrash.laws)
 KINDS = (laws.CRUSH, laws.KELVIN_CONTACT, laws.MAXWELL, laws.STANDARD_SOLID, laws.BELT,
-         laws.PULSE, laws.SERIES_SOLID)
+         laws.PULSE, laws.SERIES_SOLID, laws.HELD_CRUSH)
 
 
 @dataclass(frozen=True)

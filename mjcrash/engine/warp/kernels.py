@@ -30,6 +30,7 @@ from ... import laws
 from .convert import ACTDIM
 
 CRUSH = wp.constant(laws.CRUSH)
+HELD_CRUSH = wp.constant(laws.HELD_CRUSH)
 KELVIN_CONTACT = wp.constant(laws.KELVIN_CONTACT)
 MAXWELL = wp.constant(laws.MAXWELL)
 STANDARD_SOLID = wp.constant(laws.STANDARD_SOLID)
@@ -82,6 +83,24 @@ def crush_unload(p: wp.array2d[float], r: int, o: int, x: float, dm: float) -> f
     if expo == 1.0:
         return fm * q
     return fm * wp.pow(q, expo)
+
+
+@wp.func
+def crush_set(p: wp.array2d[float], r: int, o: int, dm: float) -> float:
+    """Permanent set d_p (m, beyond the gap) after a maximum crush dm (``laws._crush_set``)."""
+    fm = crush_load(p, r, o, dm)
+    if fm <= 0.0:
+        return dm
+    return dm - fm / p[r, o + 1]
+
+
+@wp.func
+def held_stop(p: wp.array2d[float], r: int, o: int, x: float, v: float) -> float:
+    """The rest stop of a held crush law (``laws.held_stop``): k_u x + c_s v for x < 0."""
+    if x >= 0.0:
+        return 0.0
+    n = int(p[r, o + 5])
+    return p[r, o + 1] * x + p[r, o + 7 + 2 * n] * v
 
 
 @wp.func
@@ -159,6 +178,18 @@ def law_force(p: wp.array2d[float], r: int, o: int, x: float, v: float, s0: floa
                 f += p[r, o + 4] * v
             return f
         return crush_unload(p, r, o, xe, s0)
+    if kind == HELD_CRUSH:
+        xe = x - p[r, o + 3]
+        dp = crush_set(p, r, o, s0)
+        if xe < dp:
+            pull = p[r, o + 6 + 2 * int(p[r, o + 5])] * crush_load(p, r, o, s0)
+            return wp.max(p[r, o + 1] * (xe - dp), -pull) + held_stop(p, r, o, x, v)
+        if xe >= s0:
+            f = crush_load(p, r, o, xe)
+            if v > 0.0:
+                f += p[r, o + 4] * v
+            return f + held_stop(p, r, o, x, v)
+        return crush_unload(p, r, o, xe, s0) + held_stop(p, r, o, x, v)
     if kind == KELVIN_CONTACT:
         if x < 0.0:  # in contact from x = 0: a closing impact starts at F = c v
             return 0.0
@@ -209,7 +240,7 @@ def law_advance(p: wp.array2d[float], r: int, o: int, x0: float, x1: float, h: f
                 s0: float, s1: float) -> wp.vec2:
     """The states after a step of h (s) in which x went linearly from x0 to x1 (m)."""
     kind = int(p[r, o])
-    if kind == CRUSH:
+    if kind == CRUSH or kind == HELD_CRUSH:
         return wp.vec2(wp.max(s0, x1 - p[r, o + 3]), s1)
     if kind == MAXWELL:
         k = p[r, o + 1]

@@ -51,3 +51,45 @@ def test_crush_load_matches_numpy_beyond_the_table(warp_device: str,
     assert np.abs(got - want).max() <= 1e-6 * scale, (
         f"loading force at x = {xs[worst]:.4g} m: Warp {got[worst]:.6g} N vs numpy "
         f"{want[worst]:.6g} N")
+
+
+def test_held_crush_force_matches_numpy_across_its_branches(warp_device: str) -> None:
+    """A held crush law (the 3D outline cells'): loading, unloading, the capped pull
+    below the set and the rest stop past the undeformed place, at random states."""
+    import warp as wp
+
+    from mjcrash.engine.warp import kernels
+    from mjcrash.model.outline import CellCrush
+
+    law = CellCrush(name="c", front="cell", rear="body",
+                    loading=((0.0, 0.0), (0.1, 1e5), (0.4, 2e5)), unloading_stiffness=5e6,
+                    hold=0.1, stop_damping=300.0)
+    p = laws.pack(law)
+    rng = np.random.default_rng(14)
+    n = 4000
+    dm = np.where(rng.random(n) < 0.2, 0.0, rng.uniform(0.0, 0.6, n))
+    x = np.where(rng.random(n) < 0.1, rng.uniform(-0.01, 0.0, n), rng.uniform(0.0, 0.7, n))
+    v = rng.uniform(-3.0, 3.0, n)
+    want = np.array([laws.force(p, xi, vi, [si, 0.0]) for xi, vi, si in zip(x, v, dm)])
+    regimes = {"stop": x < 0.0, "below the set": (x >= 0.0) & (x < dm - 0.02),
+               "loading": x > dm}
+    for name, where in regimes.items():
+        assert where.sum() > 100, f"the random states reach {name}"
+
+    @wp.kernel
+    def evaluate(params: wp.array2d[float], x: wp.array[float], v: wp.array[float],
+                 s: wp.array[float], out: wp.array[float]):
+        i = wp.tid()
+        out[i] = kernels.law_force(params, 0, 0, x[i], v[i], s[i], 0.0)
+
+    arrays = [wp.array(a.astype(np.float32), dtype=float, device=warp_device) for a in (x, v, dm)]
+    params = wp.array(p[None, :].astype(np.float32), dtype=float, device=warp_device)
+    out = wp.zeros(n, dtype=float, device=warp_device)
+    wp.launch(evaluate, dim=n, inputs=[params, *arrays, out], device=warp_device)
+    got = out.numpy().astype(float)
+    # float32 inputs: the force of a few ulps of the state, at the stiffest slope (k_u)
+    tol = 5e6 * 1e-6 + 1e-5 * np.abs(want).max()
+    worst = int(np.argmax(np.abs(got - want)))
+    assert np.abs(got - want).max() <= tol, (
+        f"force at x = {x[worst]:.6g} m, v = {v[worst]:.4g} m/s, d_m = {dm[worst]:.6g} m: "
+        f"Warp {got[worst]:.6g} N vs numpy {want[worst]:.6g} N")
