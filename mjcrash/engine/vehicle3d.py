@@ -57,26 +57,27 @@ Groove flanks (``Outline.flank_slope`` > 0; off by default): each front and rear
 carries, at each end it shares with a neighbour, a capsule (``<row><j>/flank_lo``,
 ``flank_hi``) from one radius below its capsule's axis end inward by ``flank_depth``,
 leaning ``flank_slope`` (run over depth) into the neighbour's column. A corner in the
-neighbour's groove then meets a face that leans back over it, and its push along the
-row crushes this cell (by ``flank_slope`` of its travel along the row) instead of
-meeting a wall: it ploughs on, and the row's crush laws, not a rigid catch, set the
-force along the row. A flank meets the partner's cells and a deformable barrier's face
-strips, never the partner's flanks (contype bits 4 and 8). Why only the front and rear rows: a side cell's flanks
-would reach inward across the front and rear crush zones, where the front and rear
-cells crush lengthwise and would meet them. Flanks never meet a rigid shape (wall,
-pole, block: :data:`~mjcrash.engine.build_planar.RIGID_SHAPE_BIT`): it has no groove to
-catch in, and a flank it reached would drag the neighbour into its notch (the centred
-254 mm pole of tests/test_simulate3d.py at 97 mm cells: 484 mm wide at slope 0.25 when
-they met it, 291 mm without flanks, where the issue's check allows the diameter plus
-two cells, 448 mm); they do meet a deformable barrier's face strips, which are stepped
-like a dented outline (on in the two deformable-barrier scenes, whose rebound caught
-on a strip's corner without them: their TOML says by how much). Why off by default:
-they cost time and change little where no corner slides along a groove
+neighbour's groove then meets a face that leans back over it, and its push along the row
+crushes this cell (by ``flank_slope`` of its travel along the row) instead of meeting a
+wall: it ploughs on, and the row's crush laws, not a rigid catch, set the force along
+the row. A flank meets the partner's cells and a deformable barrier's face strips, never
+the partner's flanks (contype bits 4 and 8). Why only the front and rear rows: a side
+cell's flanks would reach inward across the front and rear crush zones, where the front
+and rear cells crush lengthwise and would meet them. Flanks never meet a rigid shape
+(wall, pole, block: :data:`~mjcrash.engine.build_planar.RIGID_SHAPE_BIT`): it has no
+groove to catch in, and a flank it reached would drag the neighbour into its notch (the
+centred 254 mm pole of tests/test_simulate3d.py at 97 mm cells: 484 mm wide at slope
+0.25 when they met it, 291 mm without flanks, where the issue's check allows the
+diameter plus two cells, 448 mm); they do meet a deformable barrier's face strips, which
+are stepped like a dented outline (on in the two deformable-barrier scenes, whose
+rebound caught on a strip's corner without them: their TOML says by how much). Why off
+by default: they cost time and change little where no corner slides along a groove
 (``car_to_car_offset_50kph``: a run of 0.513 s with them against 0.476 s without,
-delta-V 16.799 against 16.765 m/s, yaw at the end -10.7 against -11.7 deg, each the
-same to 0.1 deg at 90 mm cells; the rear-end, side, pole and wall scenes unchanged). Their cost: more geoms (425 against 281 in ``oblique_low_overlap_56kph``),
-yet that scene runs faster with them than without, its contacts fewer and lighter once
-nothing catches (``analysis/bench_3d.py``).
+delta-V 16.799 against 16.765 m/s, yaw at the end -10.7 against -11.7 deg, each the same
+to 0.1 deg at 90 mm cells; the rear-end, side, pole and wall scenes unchanged). Their
+cost: more geoms (425 against 281 in ``oblique_low_overlap_56kph``), yet that scene runs
+faster with them than without, its contacts fewer and lighter once nothing catches
+(``analysis/bench_3d.py``).
 
 Rounded corners (``Outline.corner_radius`` R > 0; square by default): the capsules
 near a corner lie along the arc of radius R - r (r the capsule radius) about the

@@ -70,7 +70,8 @@ def test_held_crush_force_matches_numpy_across_its_branches(warp_device: str) ->
     dm = np.where(rng.random(n) < 0.2, 0.0, rng.uniform(0.0, 0.6, n))
     x = np.where(rng.random(n) < 0.1, rng.uniform(-0.01, 0.0, n), rng.uniform(0.0, 0.7, n))
     v = rng.uniform(-3.0, 3.0, n)
-    want = np.array([laws.force(p, xi, vi, [si, 0.0]) for xi, vi, si in zip(x, v, dm)])
+    want = np.array([laws.force(p, xi, vi, [si, 0.0])
+                     for xi, vi, si in zip(x, v, dm, strict=True)])
     regimes = {"stop": x < 0.0, "below the set": (x >= 0.0) & (x < dm - 0.02),
                "loading": x > dm}
     for name, where in regimes.items():
