@@ -9,13 +9,12 @@ face law.
 
 Contact: by contype/conaffinity, no explicit pairs. The first vehicle's cells (and front
 wheel lumps, :mod:`mjcrash.model.wheel`) are contype 1 / conaffinity 2 | 8, the second
-vehicle's contype 2 / conaffinity 1 | 4 (the deformable barrier's face strips contype 2
-/ conaffinity 1, its rigid shapes contype RIGID_SHAPE_BIT = 16 / conaffinity 1), and a
-vehicle's groove flanks (:mod:`mjcrash.engine.vehicle3d`) contype 4 (first) or 8
-(second) / conaffinity the partner's cells' bit, so a body meets only the other side's
-geoms, never its own, flanks never meet flanks, and flanks never meet a rigid shape (a
-wall or a pole has no groove to catch in and a flank it reached would drag a cell into
-its notch: only the cells meet it); the ground
+vehicle's contype 2 / conaffinity 1 | 4 (the barrier's shapes and face strips contype 2
+/ conaffinity 1, but a pole contype POLE_BIT = 16 / conaffinity 1), and a vehicle's
+groove flanks (:mod:`mjcrash.engine.vehicle3d`) contype 4 (first) or 8 (second) /
+conaffinity the partner's cells' bit, so a body meets only the other side's geoms, never
+its own, flanks never meet flanks, and flanks never meet a pole (a flank it reached
+would drag the neighbour into the pole's notch: only the cells meet it); the ground
 and the riders' boxes collide with nothing. Every colliding geom carries the contact
 friction (condim 3 with MuJoCo's elliptic cone, Coulomb's circle; condim 1 when
 frictionless), so a glancing impact slides or sticks as Coulomb's law in the contact
@@ -75,9 +74,9 @@ from .vehicle3d import TYRE_SLIP, CellSlot, VehicleParts, WheelSlot, add_vehicle
 __all__ = ["BuiltModel3D", "CONTACT_IMPEDANCE", "CellSlot", "TYRE_SLIP", "UNLOADING_MARGIN",
            "VehicleSlot", "build3d"]
 
-#: contype of the barrier's rigid shapes (wall, pole, block): the first vehicle's cells
-#: meet them by their conaffinity 1, its groove flanks (contype 4, conaffinity 2) do not
-RIGID_SHAPE_BIT = 16
+#: contype of a pole: the first vehicle's cells meet it by their conaffinity 1, its
+#: groove flanks (contype 4, conaffinity 2) do not
+POLE_BIT = 16
 #: solimp d of every contact (and hard stop): 0.5 % of a force shows up as penetration
 CONTACT_IMPEDANCE = 0.995
 CONTACT_DAMPRATIO = 1.0
@@ -265,10 +264,10 @@ class _Builder:
             self.partner_geoms
         for gname in geoms:
             g = self.spec.geom(gname)
-            if gname.startswith("barrier/face"):
+            if gname == "barrier/pole":  # the cells', not the flanks'
+                g.contype, g.conaffinity = POLE_BIT, 1
+            elif gname.startswith("barrier/"):
                 g.contype, g.conaffinity = 2, 1
-            elif gname.startswith("barrier/"):  # a rigid shape: the cells', not the flanks'
-                g.contype, g.conaffinity = RIGID_SHAPE_BIT, 1
             g.condim = 3 if friction > 0.0 else 1
             g.friction = [friction, 0.005, 0.0001]
             g.solref = solref

@@ -63,13 +63,15 @@ wall: it ploughs on, and the row's crush laws, not a rigid catch, set the force 
 the row. A flank meets the partner's cells and a deformable barrier's face strips, never
 the partner's flanks (contype bits 4 and 8). Why only the front and rear rows: a side
 cell's flanks would reach inward across the front and rear crush zones, where the front
-and rear cells crush lengthwise and would meet them. Flanks never meet a rigid shape
-(wall, pole, block: :data:`~mjcrash.engine.build_planar.RIGID_SHAPE_BIT`): it has no
-groove to catch in, and a flank it reached would drag the neighbour into its notch (the
-centred 254 mm pole of tests/test_simulate3d.py at 97 mm cells: 484 mm wide at slope
-0.25 when they met it, 291 mm without flanks, where the issue's check allows the
-diameter plus two cells, 448 mm); they do meet a deformable barrier's face strips, which
-are stepped like a dented outline (on in the two deformable-barrier scenes, whose
+and rear cells crush lengthwise and would meet them. Flanks never meet a pole
+(:data:`~mjcrash.engine.build_planar.POLE_BIT`): a flank it reached would drag the
+neighbour into its notch (the centred 254 mm pole of tests/test_simulate3d.py at 97 mm
+cells: 484 mm wide at slope 0.25 when they met it, 291 mm without flanks, where the
+issue's check allows the diameter plus two cells, 448 mm). They do meet a rigid block's
+corner, which catches in a groove like a partner's (``small_overlap_64kph`` with flanks:
+deepest cell 837 / 839 / 846 mm at 100 / 50 / 25 mm cells, without 859 / 845 / 869 mm,
+``analysis/report/cell_convergence_flanks.md``), and a deformable barrier's face strips,
+which are stepped like a dented outline (on in the two deformable-barrier scenes, whose
 rebound caught on a strip's corner without them: their TOML says by how much). Why off
 by default: they cost time and change little where no corner slides along a groove
 (``car_to_car_offset_50kph``: a run of 0.513 s with them against 0.476 s without,
@@ -392,8 +394,8 @@ def _flanks(body: mujoco.MjsBody, veh: Vehicle3D, cell: Cell, row: list[Cell],
         x1 = x0 - depth * nx + lean * slope * depth * tx
         y1 = y0 - depth * ny + lean * slope * depth * ty
         name = f"{body.name}/flank_{end}"
-        # a flank meets the partner's cells and shapes, never the partner's flanks
-        # (bits 4 and 8: the flanks of groups 1 and 2)
+        # a flank meets the partner's cells, shapes (but a pole) and face strips, never
+        # the partner's flanks (bits 4 and 8: the flanks of groups 1 and 2)
         body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[r, 0.0, 0.0],
                       fromto=[x0, y0, 0.0, x1, y1, 0.0], material="interface", group=0,
                       contype=4 * group, conaffinity=other)

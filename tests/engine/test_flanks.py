@@ -97,27 +97,31 @@ def test_flanks_meet_the_partner_but_not_its_flanks_nor_their_own_vehicle() -> N
     assert np.allclose(m.geom_solref[flanks], m.geom_solref[ca[0]])
 
 
-def test_flanks_meet_a_deformable_face_but_never_a_rigid_shape() -> None:
-    """The flanks meet a deformable barrier's face strips (stepped like a dented
-    outline) but not a wall, pole or block, which has no groove to catch in: a centred
-    pole's notch is the same with flanks as without (a flank it reached would drag the
-    neighbour into the notch)."""
+def test_flanks_meet_a_block_and_a_face_but_never_a_pole() -> None:
+    """The flanks meet a rigid block (its corner catches in a groove as a partner's
+    does) and a deformable barrier's face strips (stepped like a dented outline), but
+    never a pole: a centred pole's notch is the same with flanks as without (a flank it
+    reached would drag the neighbour into the notch)."""
     def collide(m, g1: int, g2: int) -> bool:
         return bool(m.geom_contype[g1] & m.geom_conaffinity[g2] or
                     m.geom_contype[g2] & m.geom_conaffinity[g1])
 
-    odb = scenes.load("odb_r94_56kph")
-    m = build(replace(odb, vehicle=flanked(odb.vehicle))).model
-    names = {g: mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or "" for g in range(m.ngeom)}
-    faces = [g for g, n in names.items() if n.startswith("barrier/face")]
-    rigid = [g for g, n in names.items() if n.startswith("barrier/") and g not in faces]
-    cells = [g for g, n in names.items() if n.startswith("car/") and "/flank_" not in n
-             and m.geom_contype[g]]
-    flanks = flank_geoms(m)
-    assert faces and rigid and flanks and cells
-    assert all(collide(m, f, g) for f in flanks for g in faces), "flanks meet the face"
-    assert not any(collide(m, f, g) for f in flanks for g in rigid), "never a rigid shape"
-    assert all(collide(m, c, g) for c in cells for g in rigid + faces), "the cells meet both"
+    def geoms(sc, prefix: str) -> tuple[mujoco.MjModel, list[int], list[int], list[int]]:
+        m = build(replace(sc, vehicle=flanked(sc.vehicle))).model
+        names = {g: mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
+                 for g in range(m.ngeom)}
+        shapes = [g for g, n in names.items() if n.startswith(prefix)]
+        cells = [g for g, n in names.items() if n.startswith("car/") and "/flank_" not in n
+                 and m.geom_contype[g]]
+        return m, shapes, cells, flank_geoms(m)
+
+    m, shapes, cells, flanks = geoms(scenes.load("odb_r94_56kph"), "barrier/")
+    assert len(shapes) > 1 and flanks and cells, "face strips and the block"
+    assert all(collide(m, f, g) for f in flanks for g in shapes), "flanks meet face and block"
+    m, poles, cells, flanks = geoms(scenes.load("pole_32kph"), "barrier/pole")
+    assert poles and flanks
+    assert not any(collide(m, f, g) for f in flanks for g in poles), "never a pole"
+    assert all(collide(m, c, g) for c in cells for g in poles), "the cells meet it"
     pole = BarrierImpact3D(vehicle=CAR, speed=8.0, barrier=Pole())
     plain = metrics(simulate(pole)).vehicles[0].crush_profile
     with_flanks = metrics(simulate(replace(pole, vehicle=flanked(CAR)))).vehicles[0]
