@@ -1,18 +1,19 @@
 """Check: which 3D contact scenes MJWarp runs as MuJoCo does (for the Warp engine).
 
-Run from the repository root (a few minutes on the CPU; ``--device cuda`` on a GPU)::
+Run from the repository root (one to three minutes a scene on the CPU; ``--device cuda``
+on a GPU; ``--scenes`` for some of them)::
 
-    python analysis/warp_3d_check.py [--device cpu] [--every 50]
+    python analysis/warp_3d_check.py [--device cpu] [--every 50] [--scenes NAME ...]
 
 Every built-in 3D scene is converted as the Warp engine converts 1-D models (the crush
 laws as USER actuators and Warp kernels, :func:`mjcrash.engine.warp.user_model` with
 ``constraints=True``) and stepped in MJWarp (float32, one world) beside MuJoCo's C
 engine (float64, the C plugin) for the scene's whole duration, twice: as built
-(explicit box-box or box-cylinder pairs, condim 3 with the scene's friction), and with
-every pair made frictionless (condim 1) in both engines. Printed per scene: the
-largest difference of each vehicle's planar pose (x, y, yaw) over the run, as a
-percentage of that coordinate's range in the C run, and the largest over the other
-coordinates (load paths, riders, barrier face strips). Writes
+(the cells' capsules against the partner's by contype/conaffinity, condim 3 with the
+scene's friction), and with every geom made frictionless (condim 1) in both engines.
+Printed per scene: the largest difference of each vehicle's planar pose (x, y, yaw)
+over the run, as a percentage of that coordinate's range in the C run, and the largest
+over the other coordinates (cells, riders, barrier face strips). Writes
 ``analysis/report/warp_3d_check.md``.
 """
 
@@ -64,9 +65,10 @@ def compare(name: str, frictionless: bool, device: str, every: int) -> dict:
     built = build(scenes.load(name))
     user = user_model(built, constraints=True)
     c_model = built.model
-    if frictionless:
-        c_model.pair_dim[:] = 1
-        user.model.pair_dim[:] = 1
+    if frictionless:  # every geom (contype/conaffinity contact) and pair, if any
+        for m in (c_model, user.model):
+            m.geom_condim[:] = 1
+            m.pair_dim[:] = 1
     n = nsteps(built) + 1
     ref, ncon, nefc = c_run(c_model, n, every)
     got = warp_run(user, n, every, ncon, nefc, device)
@@ -95,7 +97,9 @@ def main() -> int:
     names = args.scenes or [n for n in scenes.names()
                             if isinstance(scenes.load(n), tuple(SCENARIO_TYPES_3D.values()))]
     lines = [f"# MJWarp against MuJoCo on the 3D contact scenes ({datetime.date.today()})", "",
-             f"`python analysis/warp_3d_check.py --device {args.device}`: largest difference "
+             f"`python analysis/warp_3d_check.py --device {args.device}"
+             + (f" --scenes {' '.join(args.scenes)}" if args.scenes else "")
+             + "`: largest difference "
              "over the run, % of the C run's range of that coordinate (MJWarp float32 "
              f"on {device}, MuJoCo C float64).", "",
              "| scene | contact | max ncon / nefc | vehicle pose x, y, yaw (%) | "
