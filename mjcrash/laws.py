@@ -80,6 +80,10 @@ HELD_CRUSH = 14
 PULSE_TESW, PULSE_HALFSINE, PULSE_SINE, PULSE_TABLE = 1, 2, 3, 4
 NSTATE = 2
 PLUGIN_NAME = "mjcrash.element"
+#: the plugin of the pulse_field law: the same library's callbacks with the passive
+#: capability too (MuJoCo calls every instance of such a plugin in each step's passive
+#: stage, so the other laws stay on the actuator-only PLUGIN_NAME)
+FIELD_PLUGIN_NAME = "mjcrash.field"
 NUMERIC_PREFIX = "mjcrash/"
 
 # A pure-Python float "no limit" that survives XML: durations of always-on pulses.
@@ -191,6 +195,12 @@ def friction_force(p: np.ndarray, normal_force: float, v: float, w: float = 0.0)
     if speed == 0.0 or normal_force <= 0.0:
         return 0.0
     return float(p[3] * normal_force * math.tanh(speed / p[4]) * v / speed)
+
+
+def plugin_name(p: np.ndarray) -> str:
+    """The plugin a packed law's actuator runs on: FIELD_PLUGIN_NAME for pulse_field,
+    else PLUGIN_NAME (the plugin refuses a law on the other one)."""
+    return FIELD_PLUGIN_NAME if int(p[0]) == PULSE_FIELD else PLUGIN_NAME
 
 
 def pack_pulse_field(pulse: Pulse, direction: Sequence[float]) -> np.ndarray:

@@ -194,8 +194,9 @@ def _quat_of(r: np.ndarray) -> list[float]:
 
 def _add_law(spec: mujoco.MjSpec, name: str, params: np.ndarray, trntype: mujoco.mjtTrn,
              target: str, *, refsite: str = "", gear: tuple[float, ...] = (1.0,)) -> None:
-    spec.activate_plugin(laws.PLUGIN_NAME)
-    inst = spec.add_plugin(name=f"law/{name}", plugin_name=laws.PLUGIN_NAME, active=True)
+    plugin = laws.plugin_name(params)
+    spec.activate_plugin(plugin)
+    inst = spec.add_plugin(name=f"law/{name}", plugin_name=plugin, active=True)
     act = spec.add_actuator(name=name, trntype=trntype, target=target)
     if refsite:
         act.refsite = refsite

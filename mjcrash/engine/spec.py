@@ -105,9 +105,11 @@ def tendon_law(e: AnyElement) -> tuple[float, float]:
 
 def add_plugin_actuator(spec: mujoco.MjSpec, name: str, trntype: mujoco.mjtTrn,
                         target: str, params: np.ndarray) -> None:
-    """An ``mjcrash.element`` actuator on ``target`` with its packed law ``params``."""
-    spec.activate_plugin(laws.PLUGIN_NAME)
-    instance = spec.add_plugin(name=f"law/{name}", plugin_name=laws.PLUGIN_NAME, active=True)
+    """An ``mjcrash.element`` actuator on ``target`` with its packed law ``params``
+    (``mjcrash.field`` for a pulse_field law: :func:`mjcrash.laws.plugin_name`)."""
+    plugin = laws.plugin_name(params)
+    spec.activate_plugin(plugin)
+    instance = spec.add_plugin(name=f"law/{name}", plugin_name=plugin, active=True)
     act = spec.add_actuator(name=name, trntype=trntype, target=target)
     act.plugin = instance
     act.plugin.name = f"law/{name}"

@@ -16,8 +16,9 @@
 // tendons and on site transmissions with a refsite; there x1 below is first order in h
 // (see length_first_order), elsewhere it is exact. 12 friction reads the force of its
 // partner contact (an actuator id in its parameters) at the same state. 13 pulse_field
-// is a passive force (the plugin also has the passive capability, which every other
-// law ignores): the uniform inertial field of a sled pulse on every body.
+// is a passive force, on the plugin mjcrash.field (these callbacks with the passive
+// capability as well; every other law is on mjcrash.element, actuator only): the uniform
+// inertial field of a sled pulse on every body.
 //
 // State: NSTATE = 2 numbers per instance in plugin_state (state[0] is the law's state,
 // state[1] is unused but by series_solid and retractor). compute (start of a step) is a pure function of
@@ -38,6 +39,10 @@
 #define NSTATE 2
 #define NUMERIC_PREFIX "mjcrash/"
 #define PLUGIN_NAME "mjcrash.element"
+// the same callbacks with the passive capability as well, for the pulse_field law only:
+// MuJoCo calls every instance of a plugin with the passive capability in each step's
+// passive stage, so the other laws stay on the actuator-only plugin
+#define FIELD_PLUGIN_NAME "mjcrash.field"
 
 enum { CRUSH = 1, KELVIN_CONTACT = 2, MAXWELL = 3, STANDARD_SOLID = 4, BELT = 5, PULSE = 6,
        SERIES_SOLID = 7, CONTACT = 10, RETRACTOR = 11, FRICTION = 12,
@@ -238,6 +243,14 @@ static int verify(const mjModel* m, int instance, int* act, int* num, int* pnum,
   char why[256];
   if (!required_size(p, m->numeric_size[*num], why, sizeof(why))) {
     snprintf(msg, nmsg, "actuator '%s', numeric '" NUMERIC_PREFIX "%s': %s", aname, aname, why);
+    return -1;
+  }
+  const mjpPlugin* plugin = mjp_getPluginAtSlot(m->plugin[instance]);
+  int on_field = plugin && plugin->name && strcmp(plugin->name, FIELD_PLUGIN_NAME) == 0;
+  if (((int)p[0] == PULSE_FIELD) != on_field) {
+    snprintf(msg, nmsg, "actuator '%s': law %d belongs on plugin '%s', not '%s'", aname,
+             (int)p[0], (int)p[0] == PULSE_FIELD ? FIELD_PLUGIN_NAME : PLUGIN_NAME,
+             plugin && plugin->name ? plugin->name : "?");
     return -1;
   }
   if ((int)p[0] != PULSE && (int)p[0] != PULSE_FIELD) {
@@ -888,7 +901,7 @@ mjPLUGIN_LIB_INIT(mjcrash_element) {
   mjpPlugin plugin;
   mjp_defaultPlugin(&plugin);
   plugin.name = PLUGIN_NAME;
-  plugin.capabilityflags |= mjPLUGIN_ACTUATOR | mjPLUGIN_PASSIVE;
+  plugin.capabilityflags |= mjPLUGIN_ACTUATOR;
   plugin.nattribute = 0;
   plugin.attributes = NULL;
   plugin.nstate = element_nstate;
@@ -898,5 +911,8 @@ mjPLUGIN_LIB_INIT(mjcrash_element) {
   plugin.reset = element_reset;
   plugin.compute = element_compute;
   plugin.advance = element_advance;
+  mjp_registerPlugin(&plugin);
+  plugin.name = FIELD_PLUGIN_NAME;
+  plugin.capabilityflags |= mjPLUGIN_PASSIVE;
   mjp_registerPlugin(&plugin);
 }

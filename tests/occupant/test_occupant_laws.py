@@ -60,7 +60,9 @@ def mj_warnings() -> Iterator[_Warnings]:
 def _attach(spec: mujoco.MjSpec, name: str, params: np.ndarray, trntype: mujoco.mjtTrn,
             target: str, *, refsite: str = "", gear: tuple[float, ...] = (1.0,)) -> None:
     spec.add_numeric(name=laws.NUMERIC_PREFIX + name, data=[float(v) for v in params])
-    pl = spec.add_plugin(name=f"inst_{name}", plugin_name=laws.PLUGIN_NAME, active=True)
+    plugin = laws.plugin_name(params)
+    spec.activate_plugin(plugin)
+    pl = spec.add_plugin(name=f"inst_{name}", plugin_name=plugin, active=True)
     act = spec.add_actuator(name=name, trntype=trntype, target=target)
     if refsite:
         act.refsite = refsite
@@ -444,3 +446,33 @@ def test_pulse_field_is_m_a_on_every_body() -> None:
                                    err_msg=f"pulse field at t = {t}")
         assert float(d.actuator_force[0]) == a, "the field's actuator shows a(t)"
         assert np.all(d.qfrc_actuator == 0.0), "gear 0: the actuator itself adds no force"
+
+
+@pytest.mark.parametrize("law,wrong", [("pulse_field", laws.PLUGIN_NAME),
+                                       ("crush", laws.FIELD_PLUGIN_NAME)])
+def test_a_law_on_the_other_plugin_is_refused(law: str, wrong: str) -> None:
+    """The pulse field's passive force needs the plugin with the passive capability
+    (mjcrash.field); every other law runs on mjcrash.element: a law on the other one
+    fails to compile, naming the actuator and the plugin it belongs on."""
+    from mjcrash.model import Crush, TablePulse
+
+    if law == "pulse_field":
+        p = laws.pack_pulse_field(TablePulse(time=(0.0, 0.1), accel=(100.0, 100.0)),
+                                  (1.0, 0.0, 0.0))
+    else:
+        p = laws.pack(Crush(name="c", front="barrier", rear="m", loading=((0.0, 0.0),
+                            (0.1, 1e4)), unloading_stiffness=1e6))
+    spec = mujoco.MjSpec()
+    spec.worldbody.add_body(name="b").add_joint(name="x", type=mujoco.mjtJoint.mjJNT_SLIDE)
+    spec.body("b").add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.1, 0, 0], mass=1.0)
+    spec.activate_plugin(wrong)
+    spec.add_numeric(name=laws.NUMERIC_PREFIX + "el", data=[float(v) for v in p])
+    pl = spec.add_plugin(name="inst_el", plugin_name=wrong, active=True)
+    act = spec.add_actuator(name="el", trntype=mujoco.mjtTrn.mjTRN_JOINT, target="x")
+    act.plugin = pl
+    act.plugin.name = "inst_el"
+    act.plugin.active = True
+    right = laws.plugin_name(p)
+    with pytest.raises(ValueError, match=f"actuator 'el': law {int(p[0])} belongs on plugin "
+                                         f"'{right}', not '{wrong}'"):
+        spec.compile()

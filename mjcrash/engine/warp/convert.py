@@ -107,7 +107,7 @@ def user_model(built: BuiltModel, *, constraints: bool = False) -> UserModel:
     for u, act in enumerate(spec.actuators):
         if not act.plugin.plugin_name:
             continue
-        if act.plugin.plugin_name != laws.PLUGIN_NAME:
+        if act.plugin.plugin_name not in (laws.PLUGIN_NAME, laws.FIELD_PLUGIN_NAME):
             raise ValueError(f"actuator {act.name!r}: plugin {act.plugin.plugin_name!r} has "
                              "no Warp kernel")
         nid = mujoco.mj_name2id(src, mujoco.mjtObj.mjOBJ_NUMERIC, laws.NUMERIC_PREFIX + act.name)
