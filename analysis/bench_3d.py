@@ -21,7 +21,9 @@ interleaved rounds of:
 * ``step``: the compiled model stepped by ``batch.step`` without recording;
 * ``bare``: the same model without its crush actuators (every ``mjcrash.element``
   plugin actuator and plugin instance deleted: bodies, joints, contact, tyres,
-  keyframe and timestep unchanged), stepped the same way: bare MuJoCo's rate.
+  keyframe and timestep unchanged), stepped the same way: bare MuJoCo's rate. The side
+  and rear cells' rest stops are part of their laws (:func:`mjcrash.laws.held_stop`),
+  so the bare model has none for them (only the joints' backstops).
 
 Beside the times, from one run stepped with ``mj_step``: ``rows/step``, the constraint
 rows of the solve per step (contacts and joint limits; mean) and of them ``limits``,
