@@ -19,9 +19,10 @@ machine is shared and noisy):
 * The limit: the scene's model with its crush actuators and plugin instances deleted,
   stepped in C by ``mujoco.batch`` on one thread (no recording): steps/s x cores /
   steps of one case. (In 3-D the side and rear cells' rest stops go with their laws,
-  :func:`mjcrash.laws.held_stop`, so the bare model has no limit rows for them.) The ratio printed is best cases/s over that limit. Beside it, the
-  full model (the laws in the plugin) stepped the same way: the ceiling the laws'
-  own cost puts on that ratio.
+  :func:`mjcrash.laws.held_stop`, so the bare model has no limit rows for them.) The
+  ratio printed is best cases/s over that limit. Beside it, the full model (the laws
+  in the plugin) stepped the same way: the ceiling the laws' own cost puts on that
+  ratio.
 * Crossover: wall time of sweeps of growing size, threads against processes on all
   cores (worker start included), beside ``auto`` and what it chose
   (``mjcrash.sweep.executors.choose_executor``: it should track the faster of the two).
