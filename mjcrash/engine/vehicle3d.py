@@ -252,6 +252,7 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
     cells = []
     other = 3 - group
     bodies: dict[str, tuple[mujoco.MjsBody, tuple[float, float]]] = {}
+    cell_laws = {cell.name: veh.cell_elements(cell) for cell in veh.cells}
     # the cells that ride on another one come after it
     for cell in sorted(veh.cells, key=lambda c: bool(c.carrier)):
         r = min(CAPSULE_RADIUS, 0.5 * cell.width)
@@ -263,7 +264,7 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
                                                 CELL_Z if not cell.carrier else 0.0])
         bodies[cell.name] = (body, anchor)
         inertia = _rigid_body(body, cell.mass, (2 * r + 1e-3, cell.width, 2 * r + 1e-3))
-        laws_of_cell = veh.cell_elements(cell)
+        laws_of_cell = cell_laws[cell.name]
         corner = cell.index in (0, len(veh.row(cell.row)) - 1)
         held_in = not corner and bool(laws_of_cell) and all(
             getattr(e, "holds_set", False) for e in laws_of_cell)
@@ -330,7 +331,7 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
     root.iquat = [1.0, 0.0, 0.0, 0.0]
     root.inertia = [izz, izz, izz]
     tyres = _tyres(spec, root, veh, ground_friction)
-    _laws(veh, pending)
+    _laws(veh, cell_laws, pending)
     return VehicleParts(name=name, vehicle=veh, pose=pose, body_mass=mb,
                         body_com=(float(com[0]), float(com[1])), body_izz=izz,
                         riders=riders, cells=cells, tyres=tyres, wheels=wheels)
@@ -431,8 +432,10 @@ def _tyres(spec: mujoco.MjSpec, root: mujoco.MjsBody, veh: Vehicle3D, mu: float)
     return tyres
 
 
-def _laws(veh: Vehicle3D, pending: list[PendingElement]) -> None:
-    """The pending laws of a vehicle: rider elements, cell laws, bumper beams."""
+def _laws(veh: Vehicle3D, cell_laws: dict[str, tuple[AnyElement, ...]],
+          pending: list[PendingElement]) -> None:
+    """The pending laws of a vehicle: rider elements, cell laws (``cell_laws``: each
+    cell's :meth:`~mjcrash.model.planar.Vehicle3D.cell_elements`), bumper beams."""
     name = veh.name
     body_mass = veh.body_mass
     # the ends whose coordinate is an inward (rearward) displacement
@@ -456,7 +459,7 @@ def _laws(veh: Vehicle3D, pending: list[PendingElement]) -> None:
             pending.append(PendingElement(name=f"{name}/{e.name}", vehicle=name, element=e,
                                           coefs=coefs_of(e), channel=f"{name}/{e.name}"))
     for cell in veh.cells:
-        for e in veh.cell_elements(cell):
+        for e in cell_laws[cell.name]:
             source = e.name if cell.row == "front" else f"{cell.row}/structure"
             law_name = e.name if cell.row == "front" else "structure"
             pending.append(PendingElement(
