@@ -175,3 +175,24 @@ def test_a_corner_ploughs_along_a_flanked_row_and_the_cars_glance(fraction: floa
 def test_bad_flank_fields_are_refused_by_name(field: str, value: float, rule: str) -> None:
     with pytest.raises(ValueError, match=rf"Outline\.{field} = .*{rule}"):
         Outline(**{field: value})
+
+
+def test_the_deformable_barrier_rebound_does_not_catch_on_a_strip() -> None:
+    """moderate_overlap_64kph (flanks on): the car's yaw at the end hardly depends on
+    where the cells' edges fall (19, 20 and 21 front cells: within 1 deg), where without
+    flanks a face strip's corner caught in the car's groove in the rebound and the yaw
+    spread over more than 6 deg."""
+    sc = scenes.load("moderate_overlap_64kph")
+    assert sc.vehicle.outline.flank_slope > 0.0
+
+    def yaws(slope: float) -> list[float]:
+        out = []
+        for width in (0.1, 0.096, 0.09):
+            v = flanked(sc.vehicle, slope, cell_width=width)
+            r = simulate(replace(sc, vehicle=v))
+            out.append(math.degrees(float(r["car/body/yaw"][-1])))
+        return out
+
+    with_flanks, without = yaws(sc.vehicle.outline.flank_slope), yaws(0.0)
+    assert max(with_flanks) - min(with_flanks) < 1.0, f"yaw at the end {with_flanks} deg"
+    assert max(without) - min(without) > 3.0, f"the catch without flanks: {without} deg"
