@@ -38,8 +38,8 @@ def stop_warnings(result: Result) -> tuple[str, ...]:
     for veh in sc.vehicles3d:
         worst: dict[str, tuple[float, float, float, str]] = {}
         for cell in veh.cells:
-            if cell.row == "front":
-                continue  # front cells' laws run to the riders too: a rigid stop
+            if cell.row == "front" or cell.index in (0, len(veh.row(cell.row)) - 1):
+                continue  # front and row-end cells rest on a rigid stop (vehicle3d)
             laws = veh.cell_elements(cell)
             if not laws or not all(isinstance(e, CellCrush) for e in laws):
                 continue

@@ -1,7 +1,7 @@
 """Warnings for outline cells pulled out past their undeformed place: a catching
 sideswipe (the oblique low-overlap scene without its groove flanks) pulls a side cell of
-the striker out by centimetres and says so; the cells' own inertia in a built-in scene
-stays under the threshold; a run whose result says nothing of it warns of nothing."""
+the striker out by centimetres and says so; the cells' own inertia in every built-in
+3D scene stays under a tenth of the threshold; a 1-D run warns of nothing."""
 
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ from mjcrash import scenes
 from mjcrash.engine import simulate
 from mjcrash.metrics import metrics
 from mjcrash.metrics.rest_stop import STANDOFF_WARNING, stop_warnings
+from mjcrash.model import SCENARIO_TYPES_3D
 
 
 def _without_flanks(sc):
@@ -43,11 +44,21 @@ def test_a_catching_sideswipe_warns_of_the_cell_it_pulls_out(caught) -> None:
     assert line in metrics(caught).warnings, "the metrics carry it"
 
 
-def test_inertia_alone_gives_no_warning() -> None:
-    r = simulate(scenes.load("car_to_car_offset_50kph"))
-    deepest = max(-float(r[k].min()) for k in r.channels if k.endswith("/structure/deflection"))
-    assert 0.0 < deepest < STANDOFF_WARNING / 10, \
-        f"idle cells stand off by their inertia alone: {deepest * 1e3:.4f} mm"
+@pytest.mark.parametrize("name", [n for n in scenes.names()
+                                  if scenes.load(n).kind in SCENARIO_TYPES_3D])
+def test_inertia_alone_gives_no_warning(name: str) -> None:
+    """In every built-in 3D scene the cells on elastic rest stops (side and rear, not
+    the rows' ends) stand off by their inertia alone: under a tenth of the threshold
+    (the 0.1 mm the docs quote), and nothing warns."""
+    sc = scenes.load(name)
+    r = simulate(sc)
+    deepest = 0.0
+    for veh in sc.vehicles3d:
+        for cell in veh.cells:
+            if cell.row == "front" or cell.index in (0, len(veh.row(cell.row)) - 1):
+                continue
+            deepest = max(deepest, -float(r[f"{veh.name}/{cell.name}/structure/deflection"].min()))
+    assert deepest < STANDOFF_WARNING / 10, f"stand-off {deepest * 1e3:.4f} mm"
     assert stop_warnings(r) == ()
 
 
