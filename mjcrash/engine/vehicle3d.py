@@ -120,7 +120,13 @@ import numpy as np
 
 from ..model import CELL_Z, AnyElement, Belt, Vehicle3D
 from ..model.layout import VehiclePose
-from ..model.outline import CAPSULE_RADIUS, Cell, along_row, corner_setback
+from ..model.outline import (
+    CAPSULE_RADIUS,
+    Cell,
+    along_row,
+    corner_setback,
+    rests_on_elastic_stop,
+)
 from ..model.wheel import WheelLump
 from .spec import PendingElement, block_size, box_inertia
 
@@ -264,12 +270,9 @@ def add_vehicle(spec: mujoco.MjSpec, veh: Vehicle3D, pose: VehiclePose, *, group
                                                 CELL_Z if not cell.carrier else 0.0])
         bodies[cell.name] = (body, anchor)
         inertia = _rigid_body(body, cell.mass, (2 * r + 1e-3, cell.width, 2 * r + 1e-3))
-        laws_of_cell = cell_laws[cell.name]
-        corner = cell.index in (0, len(veh.row(cell.row)) - 1)
-        held_in = not corner and bool(laws_of_cell) and all(
-            getattr(e, "holds_set", False) for e in laws_of_cell)
+        elastic = rests_on_elastic_stop(cell, len(veh.row(cell.row)), cell_laws[cell.name])
         body.add_joint(name=jname, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[-nx, -ny, 0.0],
-                       range=[-STOP_BACKSTOP if held_in else 0.0, cell.depth])
+                       range=[-STOP_BACKSTOP if elastic else 0.0, cell.depth])
         tx, ty = cell.tangent
         # the capsule's axis stops INSET r short of the cell's edges (r at the row's
         # ends, so the rounded end stays inside the outline)

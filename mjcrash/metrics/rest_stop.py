@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..model import BarrierImpact3D, VehicleImpact3D
-from ..model.outline import CellCrush
+from ..model.outline import rests_on_elastic_stop
 from ..result import Result
 
 __all__ = ["STANDOFF_WARNING", "stop_warnings"]
@@ -38,11 +38,9 @@ def stop_warnings(result: Result) -> tuple[str, ...]:
     for veh in sc.vehicles3d:
         worst: dict[str, tuple[float, float, float, str]] = {}
         for cell in veh.cells:
-            if cell.row == "front" or cell.index in (0, len(veh.row(cell.row)) - 1):
-                continue  # front and row-end cells rest on a rigid stop (vehicle3d)
-            laws = veh.cell_elements(cell)
-            if not laws or not all(isinstance(e, CellCrush) for e in laws):
-                continue
+            if not rests_on_elastic_stop(cell, len(veh.row(cell.row)),
+                                         veh.cell_elements(cell)):
+                continue  # a rigid stop (front and row-end cells)
             base = f"{veh.name}/{cell.name}/structure"
             channel = f"{base}/deflection"
             if channel not in result.channels:

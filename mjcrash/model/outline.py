@@ -72,8 +72,11 @@ __all__ = [
     "cell_law",
     "corner_setback",
     "crash3_residual",
+    "rests_on_elastic_stop",
     "row_cells",
     "scaled_element",
+    "STOP_DAMPING_RATIO",
+    "stop_damping",
 ]
 
 RowName = Literal["front", "left", "right", "rear"]
@@ -317,6 +320,16 @@ class CellCrush(Crush):
                 or c < 0.0:
             _fail(self.owner, "stop_damping", c, "must be a finite number >= 0 (N s/m)")
         object.__setattr__(self, "stop_damping", float(c))
+
+
+def rests_on_elastic_stop(cell: Cell, row_length: int, laws: Sequence[AnyElement]) -> bool:
+    """Whether a cell rests on its laws' elastic stop (:func:`mjcrash.laws.held_stop`)
+    rather than a rigid joint limit: when all its laws hold their set (side and rear
+    cells; a front cell's laws run to the riders too) and it is not one of the
+    ``row_length`` cells' ends (a corner's friction pushes along an end cell's slide).
+    Why: :mod:`mjcrash.engine.vehicle3d`, "Rest stops"."""
+    row_end = cell.index in (0, row_length - 1)
+    return not row_end and bool(laws) and all(isinstance(e, CellCrush) for e in laws)
 
 
 def held(e: Crush, mass: float | None = None) -> CellCrush:
