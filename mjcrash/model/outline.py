@@ -274,8 +274,7 @@ HOLD = 0.01
 #: damping ratio of a held cell law's rest stop on its cell's mass (:func:`stop_damping`).
 #: The plugin applies it explicitly, at the step's start: with the stop's stiffness
 #: the unloading stiffness, which the timestep rule holds to h omega <= 1, semi-implicit
-#: Euler's amplification stays below 0.71 per step at 0.5 (it passes 1 beyond
-#: h omega = 0.83 at a ratio of 1)
+#: Euler stays stable at 0.5 up to h omega = 1.24 (at a ratio of 1 only up to 0.83)
 STOP_DAMPING_RATIO = 0.5
 
 
