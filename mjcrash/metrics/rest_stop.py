@@ -23,7 +23,8 @@ from ..result import Result
 __all__ = ["STANDOFF_WARNING", "stop_warnings"]
 
 #: m, a stand-off past the undeformed place beyond which a run warns: ten times the
-#: largest the cells' own inertia gives in the built-in scenes (``analysis/bench_3d.py``)
+#: largest the cells' own inertia gives in the built-in scenes (checked for each of them
+#: in tests/metrics/test_rest_stop.py)
 STANDOFF_WARNING = 1e-3
 
 

@@ -331,12 +331,11 @@ def rests_on_elastic_stop(cell: Cell, row_length: int, laws: Sequence[AnyElement
     return not row_end and bool(laws) and all(isinstance(e, CellCrush) for e in laws)
 
 
-def held(e: Crush, mass: float | None = None) -> CellCrush:
-    """The same law as ``e``, holding its permanent set (see :class:`CellCrush`); with
-    ``mass`` (kg, its cell's), its rest stop damped by :func:`stop_damping`."""
-    c = 0.0 if mass is None else stop_damping(e.unloading_stiffness, mass)
+def held(e: Crush, mass: float) -> CellCrush:
+    """The same law as ``e``, holding its permanent set (see :class:`CellCrush`), its
+    rest stop damped on its cell's ``mass`` (kg) by :func:`stop_damping`."""
     values = {f.name: getattr(e, f.name) for f in fields(e)}
-    values["stop_damping"] = c
+    values["stop_damping"] = stop_damping(e.unloading_stiffness, mass)
     return CellCrush(**values)
 
 
