@@ -22,7 +22,10 @@ belt; the timestep is the one mjcrash.build chooses, ``built.timestep``):
    ``mujoco.batch.Batch(model, nsim=1, nthread=1)``: ``batch.step(nstep=N)`` without
    recording, and ``batch.rollout`` with the records simulate uses (the recording
    cost). Each timed run includes its ``batch.reset(keyframe=[0])``; the Batch is
-   made once.
+   made once. Every C run, the limit's included, runs with MuJoCo's profiling timer
+   off, as the engine's rollouts do (``mjcrash.engine.timer``: ``import mujoco``
+   installs a clock that ``mj_step`` reads about twenty times a step); the limit is
+   also timed with the timer on, as imported, the limit earlier reports used.
 3. The fastest scripts users write for the same equations:
    (a) a pure-Python scalar loop (plain floats, no numpy in the loop) integrating the
        5-mass model with semi-implicit Euler at ``built.timestep``, with the same laws
@@ -48,6 +51,7 @@ across runs.
 
 from __future__ import annotations
 
+import contextlib
 import datetime
 import math
 import os
@@ -68,6 +72,7 @@ from scipy.integrate import solve_ivp
 import mjcrash
 from mjcrash import scenes
 from mjcrash.engine import RECORD, BuiltModel, build, nsteps, run, simulate, without_crush_actuators
+from mjcrash.engine.timer import timer_off
 from mjcrash.metrics import metrics
 from mjcrash.model import Belt, Crush, Kelvin, Scenario
 
@@ -345,17 +350,21 @@ def limit_model(sc: Scenario) -> mujoco.MjModel:
     return model
 
 
-def c_step(batch: mujoco.batch.Batch, n: int) -> Callable[[], None]:
+def c_step(batch: mujoco.batch.Batch, n: int, timer: bool = False) -> Callable[[], None]:
+    """One run of n steps in C; with MuJoCo's profiling timer off as the engine runs
+    (``mjcrash.engine.timer``), or on as ``import mujoco`` leaves it (timer=True)."""
     def go() -> None:
         batch.reset(keyframe=[0])
-        batch.step(nstep=n)
+        with contextlib.nullcontext() if timer else timer_off():
+            batch.step(nstep=n)
     return go
 
 
 def c_rollout(batch: mujoco.batch.Batch, n: int) -> Callable[[], None]:
     def go() -> None:
         batch.reset(keyframe=[0])
-        batch.rollout(n + 1, record=RECORD)
+        with timer_off():
+            batch.rollout(n + 1, record=RECORD)
     return go
 
 
@@ -445,6 +454,10 @@ def report(built: BuiltModel, timings: dict[str, Timing], ref: tuple[float, floa
         ("simulate / limit (batch.step)", f"{r_limit:.3f}", f">= {TARGET_LIMIT} ({ok_limit})"),
         ("simulate / limit (rollout, records)", f"{r_limit_rec:.3f}", ""),
         ("run / limit (batch.step)", f"{r_run:.3f}", ""),
+        ("laws in C / limit (full_step / limit_step): the ceiling the laws set",
+         f"{rate['full_step'] / rate['limit_step']:.3f}", ""),
+        ("simulate / limit with MuJoCo's timer on (as imported; earlier reports)",
+         f"{rate['simulate'] / rate['limit_step_timer']:.3f}", ""),
         ("simulate / pure-Python loop", f"{r_python:.3f}", f">= {TARGET_PYTHON} ({ok_python})"),
         ("simulate / scipy solve_ivp", f"{r_scipy:.3f}", ""),
     ]
@@ -522,6 +535,8 @@ def main() -> int:
         Case("full_rollout", "model with crush actuators: rollout, records", c_rollout(full, n)),
         Case("limit_step", "limit (no crush actuators): batch.step", c_step(limit, n)),
         Case("limit_rollout", "limit: rollout with simulate's records", c_rollout(limit, n)),
+        Case("limit_step_timer", "limit, MuJoCo's timer on (as imported): batch.step",
+             c_step(limit, n, timer=True)),
         Case("python", "pure-Python scalar Euler loop", lambda: python_loop(params)),
         Case("scipy", "scipy solve_ivp RK45", lambda: scipy_run(params)),
     ]

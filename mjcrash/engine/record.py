@@ -16,6 +16,7 @@ import numpy as np
 
 from ..errors import SimulationError
 from .slots import Built
+from .timer import timer_off
 
 #: bytes the records of a run may take at their peak unless the caller allows more (2 GB)
 MEMORY_BUDGET = 2e9
@@ -124,7 +125,8 @@ def record_many(builts: Sequence[Built], *, nthread: int = 0, constraint: bool =
     if nsim > 1:
         batch.set_models([b.model for b in builts])
     batch.reset(keyframe=[0] * nsim)
-    out = batch.rollout(n + 1, record=tuple(fields))
+    with timer_off():  # MuJoCo's profiling clock: a fifth of a 1-D step (engine.timer)
+        out = batch.rollout(n + 1, record=tuple(fields))
     result = []
     for i, b in enumerate(builts):
         m = b.model

@@ -439,12 +439,25 @@ class Vehicle3D:
         """The cells of one row ("front", "left", "right" or "rear"), in order."""
         return tuple(c for c in self.cells if c.row == name)
 
+    @functools.cached_property
+    def _cell_laws(self) -> dict[str, tuple[Cell, tuple[AnyElement, ...]]]:
+        """Cell name -> (the cell, its laws), made once: the laws are validated
+        dataclasses, and the builder, the reduction and the warnings each ask for every
+        cell's (a 3D case's metrics asked 400 times, 55 ms)."""
+        return {c.name: (c, self._make_cell_elements(c)) for c in self.cells}
+
     def cell_elements(self, cell: Cell) -> tuple[AnyElement, ...]:
         """The laws of one cell. Front: its copies of the front elements scaled by its
         share, the end that was ``barrier`` now the cell; other rows: its CRASH3 law
         (``front`` = the cell, ``rear`` = the body mass). A crush law between the cell
         and the body without a gap holds its permanent set
         (:class:`~mjcrash.model.outline.CellCrush`), so the dent stays."""
+        known = self._cell_laws.get(cell.name)
+        if known is not None and (known[0] is cell or known[0] == cell):
+            return known[1]
+        return self._make_cell_elements(cell)
+
+    def _make_cell_elements(self, cell: Cell) -> tuple[AnyElement, ...]:
         if cell.row == "front":
             if cell.share == 0.0:
                 return ()
