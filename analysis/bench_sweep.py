@@ -22,7 +22,8 @@ machine is shared and noisy):
   :func:`mjcrash.laws.held_stop`, so the bare model has no limit rows for them.) The
   ratio printed is best cases/s over that limit. Beside it, the full model (the laws
   in the plugin) stepped the same way: the ceiling the laws' own cost puts on that
-  ratio.
+  ratio. Both with MuJoCo's profiling timer off, as the engine's rollouts run
+  (``mjcrash.engine.timer``; reports before 2026-12-18 timed the limit with it on).
 * Crossover: wall time of sweeps of growing size, threads against processes on all
   cores (worker start included), beside ``auto`` and what it chose
   (``mjcrash.sweep.executors.choose_executor``: it should track the faster of the two).
@@ -52,6 +53,7 @@ import mujoco.batch
 
 from mjcrash import scenes, sweep
 from mjcrash.engine import build, without_crush_actuators  # the engine: one call site
+from mjcrash.engine.timer import timer_off
 from mjcrash.sweep import executors
 from mjcrash.units import KPH
 
@@ -73,7 +75,8 @@ def bare_rate(model: mujoco.MjModel, nstep: int, repeats: int = 7) -> float:
     for _ in range(repeats):
         batch.reset(keyframe=[0])
         t = time.perf_counter()
-        batch.step(nstep=nstep)
+        with timer_off():  # as the engine steps (mjcrash.engine.timer)
+            batch.step(nstep=nstep)
         times.append(time.perf_counter() - t)
     return nstep / statistics.median(times)
 

@@ -51,6 +51,7 @@ import mujoco.batch
 
 from mjcrash import scenes, sweep
 from mjcrash.engine import build, nsteps
+from mjcrash.engine.timer import timer_off
 from mjcrash.engine.warp import Worlds, init, user_model
 from mjcrash.io import scenefile
 from mjcrash.units import KPH
@@ -113,7 +114,12 @@ def cpu_batch_rate(builts, nworld: int, nstep: int, repeats: int, nthread: int) 
 
     reset()
     batch.step(nstep=nstep)  # warm
-    t = median_time(lambda: batch.step(nstep=nstep), repeats, setup=reset)
+
+    def go() -> None:
+        with timer_off():  # as the engine steps (mjcrash.engine.timer)
+            batch.step(nstep=nstep)
+
+    t = median_time(go, repeats, setup=reset)
     return {"world_steps_per_s": nworld * nstep / t, "seconds": t}
 
 
