@@ -32,6 +32,7 @@ runner whatever ``executor`` says ("auto" and "threads" are accepted; "processes
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import os
@@ -44,6 +45,7 @@ from typing import Any, Literal
 
 from ..io import scenefile
 from ..model import Scenario
+from .blas import on_one_blas_thread, one_blas_thread
 from .cases import (
     WARP_MAX_WORLDS,
     CaseRunner,
@@ -338,6 +340,8 @@ def run_sweep(base: Scenario, cases: Sequence[Mapping[str, float]] | Design,
     writer = _Writer(folder, len(todo), max(size // 4, 1), progress)
     t0 = time.perf_counter()
     ran = executor
+    blas = contextlib.ExitStack()
+    blas.enter_context(one_blas_thread())  # the cases are the parallelism (sweep.blas)
     try:
         rest = todo
         if engine == "warp":  # one runner in this process: its worlds are the parallelism
@@ -371,10 +375,13 @@ def run_sweep(base: Scenario, cases: Sequence[Mapping[str, float]] | Design,
         else:
             _run_dask(scene, rest, writer, client, scheduler, retries, case_runner or run_case)
     finally:
-        writer.flush()
-        if retry_failed:
-            drop_superseded(folder, set(writer.keys) & failed_before)
-        unify_parts(folder)
+        try:
+            writer.flush()
+            if retry_failed:
+                drop_superseded(folder, set(writer.keys) & failed_before)
+            unify_parts(folder)
+        finally:
+            blas.close()
     _, failed_now = rows_by_status(read_table(folder))
     return SweepSummary(folder=folder, total=len(case_list), run=writer.finished,
                         skipped=skipped, failed=writer.failed, seconds=time.perf_counter() - t0,
@@ -395,8 +402,9 @@ def _run_dask(scene: Mapping[str, Any], todo: Sequence[Mapping[str, float]], wri
     try:
         # a task whose worker dies is rescheduled by Dask itself (up to its
         # distributed.scheduler.allowed-failures); ``retries`` covers exceptions
-        futures = {client.submit(runner, scene, c, key=f"mjcrash-{uuid.uuid4().hex}",
-                                 retries=retries, pure=False): c for c in todo}
+        futures = {client.submit(on_one_blas_thread, runner, scene, c,
+                                 key=f"mjcrash-{uuid.uuid4().hex}", retries=retries,
+                                 pure=False): c for c in todo}
         try:
             for fut in dask_completed(list(futures)):
                 try:

@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .blas import one_blas_thread
 from .cases import CaseRunner, error_row, preload, run_task
 from .spec import case_key
 
@@ -90,6 +91,13 @@ def worker_main() -> None:
     if runner is None:
         preload()
     conn.send(("ready", os.getpid(), None))
+    with one_blas_thread():  # the other workers run the other cases (sweep.blas)
+        _serve(conn, scene, runner)
+
+
+def _serve(conn: Any, scene: Mapping[str, Any], runner: CaseRunner | None) -> None:
+    """A worker's task loop: run each task sent, reply with its rows, until told to
+    stop or the parent goes."""
     while True:
         try:
             msg = conn.recv()

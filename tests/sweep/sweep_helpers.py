@@ -94,3 +94,12 @@ def tagged_processes(tag: str) -> list[int]:
         if state not in ("Z", "X"):
             found.append(int(proc.name))
     return found
+
+
+def blas_threads(scene, values) -> dict:
+    """metric = the most threads any BLAS library of this worker process may use."""
+    from threadpoolctl import threadpool_info
+
+    most = max(i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas")
+    return {**case_params(values), "metric": float(most), "status": "ok", "error": "",
+            "wall_time": 0.0}

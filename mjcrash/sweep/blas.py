@@ -1,0 +1,38 @@
+"""One BLAS thread while a sweep runs: its parallelism is across cases.
+
+A case's reduction multiplies records by small vectors (``qvel @ coef``, [n, nv] @ [nv]),
+which numpy's OpenBLAS splits over all cores and whose threads then spin-wait for the
+next call. In a sweep, those cores are running the other cases' C rollouts. Measured
+with ``perf`` on a 12-case sweep of ``small_overlap_64kph`` on threads (2 cores): 21 %
+of the process's CPU in OpenBLAS's thread server (``blas_thread_server``,
+``exec_blas``); the same sweep with one BLAS thread ran at 4.19 / 4.43 / 4.89 cases/s
+against 3.58 / 3.74 / 3.94 with the default (three interleaved pairs). 1-D models
+(nv = 5) are below OpenBLAS's threading size: no change there.
+
+:func:`one_blas_thread` limits the BLAS libraries of the process to one thread
+(``threadpoolctl``) for the time of the block and puts back what was there.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Callable, Iterator
+from typing import Any
+
+__all__ = ["on_one_blas_thread", "one_blas_thread"]
+
+
+@contextlib.contextmanager
+def one_blas_thread() -> Iterator[None]:
+    """Run the block with every BLAS library of the process on one thread."""
+    from threadpoolctl import threadpool_limits  # on use: `mjcrash --help` need not load it
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        yield
+
+
+def on_one_blas_thread(runner: Callable[..., Any], *args: Any) -> Any:
+    """``runner(*args)`` on one BLAS thread (a Dask task: its worker runs one case at a
+    time and other workers the others)."""
+    with one_blas_thread():
+        return runner(*args)
