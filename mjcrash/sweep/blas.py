@@ -1,16 +1,23 @@
 """One BLAS thread while a sweep runs: its parallelism is across cases.
 
-A case's reduction multiplies records by small vectors (``qvel @ coef``, [n, nv] @ [nv]),
-which numpy's OpenBLAS splits over all cores and whose threads then spin-wait for the
-next call. In a sweep, those cores are running the other cases' C rollouts. Measured
-with ``perf`` on a 12-case sweep of ``small_overlap_64kph`` on threads (2 cores): 21 %
-of the process's CPU in OpenBLAS's thread server (``blas_thread_server``,
-``exec_blas``); the same sweep with one BLAS thread ran at 4.19 / 4.43 / 4.89 cases/s
-against 3.58 / 3.74 / 3.94 with the default (three interleaved pairs). 1-D models
-(nv = 5) are below OpenBLAS's threading size: no change there.
+A case's reduction multiplies records by small vectors and matrices, which numpy's
+OpenBLAS splits over all cores and whose threads then spin-wait for the next call,
+on the cores the other cases' C rollouts need. Measured with ``perf`` on a 12-case
+sweep of ``small_overlap_64kph`` on threads (2 cores): 21 % of the process's CPU in
+OpenBLAS's thread server (``blas_thread_server``, ``exec_blas``); the same sweep with
+one BLAS thread ran at 4.19 / 4.43 / 4.89 cases/s against 3.58 / 3.74 / 3.94 with the
+default (three interleaved pairs). 1-D models (nv = 5) are below OpenBLAS's threading
+size: no change there. (The engine's own reductions no longer call BLAS for these
+products, ``engine.ledger.rows_dot``; the limit covers what else a case runs, a custom
+runner's or the metrics'.)
 
-:func:`one_blas_thread` limits the BLAS libraries of the process to one thread
-(``threadpoolctl``) for the time of the block and puts back what was there.
+:func:`one_blas_thread` limits the process's BLAS libraries to one thread
+(``threadpoolctl``) for the time of the block and then puts back what was there.
+``run_sweep`` enters it on the thread that calls it, a worker process for its life,
+a Dask task for its case. The limit is the process's: threads the block starts obey it
+(measured: a product on another thread ran at 1.00 CPU-s per wall-s while the limit
+was held, 2.00 without). Not counted across threads: overlapping blocks on several
+threads restore in the order they leave.
 """
 
 from __future__ import annotations
@@ -25,7 +32,8 @@ __all__ = ["on_one_blas_thread", "one_blas_thread"]
 @contextlib.contextmanager
 def one_blas_thread() -> Iterator[None]:
     """Run the block with every BLAS library of the process on one thread."""
-    from threadpoolctl import threadpool_limits  # on use: `mjcrash --help` need not load it
+    # imported on use: `mjcrash --help` need not load it (about 2 ms)
+    from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=1, user_api="blas"):
         yield
