@@ -45,13 +45,6 @@ def trapezoid_cumulative(power: np.ndarray, h: float) -> np.ndarray:
     return out
 
 
-def rows_dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a [n, P] times b [P] or [P, k]: [n] or [n, k]. np.einsum's own C loop, not BLAS:
-    OpenBLAS splits these small products over all cores, and its threads then spin
-    (a third of a 3D reduction's CPU, the same wall time; :mod:`mjcrash.blas`)."""
-    return np.einsum("np,p...->n...", a, b)
-
-
 def columns_as_rows(a: np.ndarray, columns: Sequence[int], *, chunk: int = 128
                     ) -> np.ndarray:
     """[L, n] the given columns of a [n, m] record, each as a contiguous row (copied
@@ -109,7 +102,7 @@ def element_force(slot: ElementSlot, steps: Steps, vbar: np.ndarray | None = Non
     if slot.actuator >= 0:
         return -steps.actuator_force[:, slot.actuator]
     x = steps.ten_length[:, slot.tendon]
-    v = rows_dot(steps.qvel[: len(x)] if vbar is None else vbar, slot.coef)
+    v = (steps.qvel[: len(x)] if vbar is None else vbar) @ slot.coef
     lo, hi = slot.deadband
     spring = slot.stiffness * (np.where(x > hi, x - hi, 0.0) + np.where(x < lo, x - lo, 0.0))
     return spring + slot.damping * v
@@ -137,7 +130,7 @@ def beam_force(slot: ElementSlot, steps: Steps) -> tuple[np.ndarray, np.ndarray]
     else:
         lo = hi = np.zeros_like(x)
     excess = np.where(x > hi, x - hi, 0.0) + np.where(x < lo, x - lo, 0.0)
-    v = rows_dot(steps.qvel[: len(x)], slot.coef)
+    v = steps.qvel[: len(x)] @ slot.coef
     return slot.stiffness * excess + slot.damping * v, excess
 
 
@@ -171,7 +164,7 @@ def element_terms(slot: ElementSlot, steps: Steps, vbar: np.ndarray, h: float, *
     else:
         f = element_force(slot, steps, vbar if compensated else None)
         elastic = element_elastic(slot, x, law_state(slot, steps))
-    work = trapezoid_cumulative(f * rows_dot(vbar, slot.coef), h)
+    work = trapezoid_cumulative(f * (vbar @ slot.coef), h)
     absorbed = work - elastic if slot.dissipative else np.zeros_like(work)
     return ElementTerms(deflection=x, force=f, elastic=elastic, absorbed=absorbed)
 
@@ -195,8 +188,8 @@ def damper_lag(slot: ElementSlot, steps: Steps, vbar: np.ndarray, h: float, *,
         c = 0.0
     if c == 0.0:  # no damper: nothing to integrate (the common case, kept cheap)
         return np.zeros(len(x))
-    v_start = rows_dot(steps.qvel[: len(x)], slot.coef)
-    v_mid = rows_dot(vbar, slot.coef)
+    v_start = steps.qvel[: len(x)] @ slot.coef
+    v_mid = vbar @ slot.coef
     if kind in LOADING_DAMPED:
         return loading_lag(c, x - slot.params[3], law_state(slot, steps)[:, 0], v_start,
                            v_mid, h)

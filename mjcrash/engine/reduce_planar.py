@@ -77,7 +77,6 @@ from .ledger import (
     check_stable,
     damper_lag,
     element_terms,
-    rows_dot,
     trapezoid_cumulative,
 )
 from .record import Steps
@@ -116,7 +115,7 @@ class Kinematics:
     def angular_momentum(self) -> np.ndarray:
         """[n] about the scene origin (kg m^2/s, counter-clockwise)."""
         cross = self.pos[..., 0] * self.vel[..., 1] - self.pos[..., 1] * self.vel[..., 0]
-        return rows_dot(cross, self.mass) + self.izz.sum() * self.omega
+        return cross @ self.mass + self.izz.sum() * self.omega
 
 
 def vehicle_kinematics(vs: VehicleSlot, qpos: np.ndarray, qvel: np.ndarray) -> Kinematics:
@@ -201,16 +200,14 @@ def vehicle_totals(vs: VehicleSlot, qpos: np.ndarray, qvel: np.ndarray
     cross = lambda p, q: p[:, 0] * q[:, 1] - p[:, 1] * q[:, 0]  # noqa: E731
     total = mass.sum()
     sm, tm, sdm, tdm = s * mass, t * mass, sd * mass, td * mass
-    d = rows_dot  # [n, P] by [P] or [P, 2], without BLAS threads
-    big_s = mass @ anchor + d(sm, a) + d(tm, c)  # [n, 2] sum of m r (body frame)
-    big_u = d(sdm, a) + d(tdm, c)  # sum of m u
+    big_s = mass @ anchor + sm @ a + tm @ c  # [n, 2] sum of m r (body frame)
+    big_u = sdm @ a + tdm @ c  # sum of m u
     aa, cc, ac = (a * a).sum(1), (c * c).sum(1), (a * c).sum(1)
     la, lc = (anchor * a).sum(1), (anchor * c).sum(1)
-    q2 = mass @ (anchor * anchor).sum(1) + d(sm * s, aa) + d(tm * t, cc) + \
-        2.0 * (d(sm, la) + d(tm, lc) + d(sm * t, ac))  # sum of m |r|^2
-    k2 = d(sdm * sd, aa) + d(tdm * td, cc) + 2.0 * d(sdm * td, ac)  # sum of m |u|^2
-    x_ = d(sdm, cross(anchor, a)) + d(tdm, cross(anchor, c)) + \
-        d(sm * td - tm * sd, cross(a, c))
+    q2 = mass @ (anchor * anchor).sum(1) + (sm * s) @ aa + (tm * t) @ cc + \
+        2.0 * (sm @ la + tm @ lc + (sm * t) @ ac)  # sum of m |r|^2
+    k2 = (sdm * sd) @ aa + (tdm * td) @ cc + 2.0 * (sdm * td) @ ac  # sum of m |u|^2
+    x_ = sdm @ cross(anchor, a) + tdm @ cross(anchor, c) + (sm * td - tm * sd) @ cross(a, c)
     psi = vs.heading0 + qpos[:, vs.dof_yaw]
     w = qvel[:, vs.dof_yaw]
     cs, sn = np.cos(psi), np.sin(psi)

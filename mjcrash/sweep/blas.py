@@ -7,9 +7,11 @@ sweep of ``small_overlap_64kph`` on threads (2 cores): 21 % of the process's CPU
 OpenBLAS's thread server (``blas_thread_server``, ``exec_blas``); the same sweep with
 one BLAS thread ran at 4.19 / 4.43 / 4.89 cases/s against 3.58 / 3.74 / 3.94 with the
 default (three interleaved pairs). 1-D models (nv = 5) are below OpenBLAS's threading
-size: no change there. (The engine's own reductions no longer call BLAS for these
-products, ``engine.ledger.rows_dot``; the limit covers what else a case runs, a custom
-runner's or the metrics'.)
+size: no change there. A single 3D run's reduction pays the same spin (117 against
+175 ms of CPU for ``car_to_car_offset_50kph`` with one BLAS thread, at the same wall
+time); it is not limited there because the limit is the process's (below), and
+``np.einsum``, which needs no BLAS, is 3 to 8 times slower for these products
+(measured).
 
 :func:`one_blas_thread` limits the process's BLAS libraries to one thread
 (``threadpoolctl``) for the time of the block and then puts back what was there.

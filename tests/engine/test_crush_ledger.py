@@ -127,14 +127,3 @@ def test_rates_are_the_tendon_rates(run) -> None:
     cols = [s.tendon for s in slots][::-1]
     assert np.array_equal(columns_as_rows(steps.ten_length, cols, chunk=7),
                           steps.ten_length[:, cols].T)
-
-
-def test_rows_dot_is_the_matrix_product():
-    """ledger.rows_dot (the reductions' products without BLAS threads) equals a @ b."""
-    from mjcrash.engine.ledger import rows_dot
-
-    rng = np.random.default_rng(7)
-    a = rng.normal(size=(2001, 286))
-    for b in (rng.normal(size=286), rng.normal(size=(286, 2))):
-        np.testing.assert_allclose(rows_dot(a, b), a @ b, rtol=1e-12, atol=1e-12 * np.abs(a).sum(),
-                                   err_msg=f"rows_dot differs from a @ b for b of shape {b.shape}")
