@@ -91,7 +91,11 @@ def test_builtin_3d_car_gives_the_1d_answer_at_full_width() -> None:
     (DeformableBarrier(side="left"), DeformableBarrier(side="right"), 1e-6),
     # MuJoCo's capsule-cylinder collision is not bit-symmetric under mirroring
     (Pole(offset=0.45), Pole(offset=-0.45), 5e-3),
-    (RigidWall(angle=0.4), RigidWall(angle=-0.4), 1e-6),
+    # sliding along the oblique wall amplifies the solver's rounding, which is not
+    # bit-symmetric under mirroring either: the mirror cells' crush differs by 9.3e-6 m
+    # (deepest 0.82 m) with the model's eigenvalues taken on one BLAS thread, by 1e-9 m
+    # with them on two (build_planar.model_rates): the luck of the last bits of solref
+    (RigidWall(angle=0.4), RigidWall(angle=-0.4), 1e-4),
 ], ids=["offset_rigid", "offset_deformable", "pole", "oblique_wall"])
 def test_mirrored_overlaps_give_mirrored_yaw(left, right, tol: float) -> None:
     rl = simulate(impact(left, speed=56 / 3.6, duration=0.12))

@@ -35,7 +35,7 @@ from .reparam3d import Reparameteriser3D
 from .slots import Built, ElementSlot, MassSlot
 from .spec import KEYFRAME
 from .spec import without_crush_actuators as _bare
-from .table import FAMILIES, Family, family_of, register
+from .table import FAMILIES, Family, blas_scope, family_of, register
 from .timestep import H_OMEGA_MAX, choose_timestep
 
 __all__ = [
@@ -111,8 +111,11 @@ def record(built: Built, *, memory_budget: float | None = None) -> Steps:
 
 
 def reduce(built: Built, steps: Steps, *, energy_tolerance: float = ENERGY_TOLERANCE) -> Result:
-    """Turn the recorded steps of a run into a Result (raises SimulationError)."""
-    return family_of(built.scenario).reduce(built, steps, energy_tolerance=energy_tolerance)
+    """Turn the recorded steps of a run into a Result (raises SimulationError). 3D and
+    occupant models reduce on one BLAS thread (:func:`blas_scope`)."""
+    family = family_of(built.scenario)
+    with blas_scope(family):
+        return family.reduce(built, steps, energy_tolerance=energy_tolerance)
 
 
 def run(built: Built, *, energy_tolerance: float = ENERGY_TOLERANCE,

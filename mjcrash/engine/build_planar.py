@@ -46,6 +46,7 @@ import mujoco
 import numpy as np
 
 from .. import laws
+from ..blas import one_blas_thread
 from ..model import (
     FACE_Z0,
     BarrierImpact3D,
@@ -340,7 +341,11 @@ def model_rates(model: mujoco.MjModel, rows: tuple[LawRow, ...],
             if limit > 0.0:
                 row = frame[:, axis] @ jacp
                 cmat += limit / TYRE_SLIP * np.outer(row, row)
-    lk, lc, lu = largest_eigenvalues(mass, k_load, cmat, k_unload)
+    # on one BLAS thread: LAPACK's eigenvalues round by OpenBLAS's thread count, and a
+    # model built beside a sweep's other cases (which hold one thread, mjcrash.blas)
+    # must be the model built alone, to the bit (its contact solref follows from them)
+    with one_blas_thread():
+        lk, lc, lu = largest_eigenvalues(mass, k_load, cmat, k_unload)
     return math.sqrt(max(lk, 0.0)), math.sqrt(max(lu, 0.0)), max(lc, 0.0)
 
 

@@ -6,9 +6,11 @@ keep), not a branch in every module.
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from ..blas import one_blas_thread
 from ..model import (
     BarrierImpact,
     BarrierImpact3D,
@@ -76,3 +78,11 @@ def family_of(scenario: Scenario | type) -> Family:
 def register(scenario_type: type, family: Family) -> None:
     """Add a row to the table (for scenario types defined outside the package)."""
     FAMILIES[scenario_type] = family
+
+
+def blas_scope(family: Family) -> contextlib.AbstractContextManager[None]:
+    """Where a family's reduction runs: 3D and occupant models (nv 40-290) on one BLAS
+    thread (:func:`mjcrash.blas.one_blas_thread`: their [n, nv] products spun
+    OpenBLAS's threads for a third of a 3D reduction's CPU, at the same wall time);
+    1-D models (nv about 5) stay below OpenBLAS's threading size: no scope."""
+    return contextlib.nullcontext() if family.name == "lumped" else one_blas_thread()

@@ -43,9 +43,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
+from ..blas import on_one_blas_thread, one_blas_thread
 from ..io import scenefile
 from ..model import Scenario
-from .blas import on_one_blas_thread, one_blas_thread
 from .cases import (
     WARP_MAX_WORLDS,
     CaseRunner,
@@ -341,7 +341,7 @@ def run_sweep(base: Scenario, cases: Sequence[Mapping[str, float]] | Design,
     t0 = time.perf_counter()
     ran = executor
     blas = contextlib.ExitStack()
-    blas.enter_context(one_blas_thread())  # the cases are the parallelism (sweep.blas)
+    blas.enter_context(one_blas_thread())  # the cases are the parallelism (mjcrash.blas)
     try:
         rest = todo
         if engine == "warp":  # one runner in this process: its worlds are the parallelism

@@ -45,7 +45,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .blas import one_blas_thread
+from ..blas import one_blas_thread
 from .cases import CaseRunner, error_row, preload, run_task
 from .spec import case_key
 
@@ -91,7 +91,7 @@ def worker_main() -> None:
     if runner is None:
         preload()
     conn.send(("ready", os.getpid(), None))
-    with one_blas_thread():  # the other workers run the other cases (sweep.blas)
+    with one_blas_thread():  # the other workers run the other cases (mjcrash.blas)
         _serve(conn, scene, runner)
 
 

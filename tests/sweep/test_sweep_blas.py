@@ -1,4 +1,4 @@
-"""A sweep runs its cases on one BLAS thread (sweep.blas) and gives the
+"""A sweep runs its cases on one BLAS thread (mjcrash.blas) and gives the
 process its BLAS threads back afterwards."""
 
 from __future__ import annotations
