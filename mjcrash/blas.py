@@ -29,15 +29,12 @@ BLAS meanwhile runs on one thread too.
 from __future__ import annotations
 
 import contextlib
-import threading
 from collections.abc import Callable, Iterator
 from typing import Any
 
-__all__ = ["on_one_blas_thread", "one_blas_thread"]
+from .counted import CountedSetting
 
-_lock = threading.Lock()
-_users = 0
-_limits: Any = None
+__all__ = ["on_one_blas_thread", "one_blas_thread"]
 
 
 def _release_claim() -> None:
@@ -47,30 +44,31 @@ def _release_claim() -> None:
     OpenBLASController.clear_controlling_thread(force=True)
 
 
+def _limit() -> Any:
+    # imported on use: `mjcrash --help` need not load it (about 2 ms)
+    from threadpoolctl import threadpool_limits
+
+    _release_claim()
+    limits = threadpool_limits(limits=1, user_api="blas")
+    _release_claim()
+    return limits
+
+
+def _unlimit(limits: Any) -> None:
+    _release_claim()
+    limits.restore_original_limits()
+    _release_claim()
+
+
+_BLAS = CountedSetting(_limit, _unlimit)
+
+
 @contextlib.contextmanager
 def one_blas_thread() -> Iterator[None]:
     """Run the block with every BLAS library of the process on one thread (nests and
     overlaps across threads; see the module doc)."""
-    global _users, _limits
-    with _lock:
-        if _users == 0:
-            # imported on use: `mjcrash --help` need not load it (about 2 ms)
-            from threadpoolctl import threadpool_limits
-
-            _release_claim()
-            _limits = threadpool_limits(limits=1, user_api="blas")
-            _release_claim()
-        _users += 1
-    try:
+    with _BLAS.held():
         yield
-    finally:
-        with _lock:
-            _users -= 1
-            if _users == 0:
-                _release_claim()
-                _limits.restore_original_limits()
-                _release_claim()
-                _limits = None
 
 
 def on_one_blas_thread(runner: Callable[..., Any], *args: Any) -> Any:

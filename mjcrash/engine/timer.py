@@ -28,16 +28,14 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import pathlib
-import threading
 from collections.abc import Iterator
 
 import mujoco
 
+from ..counted import CountedSetting
+
 __all__ = ["timer_callback", "timer_off"]
 
-_lock = threading.Lock()
-_users = 0
-_saved: int | None = None
 _slot: ctypes.c_void_p | None = None
 _looked = False
 
@@ -45,15 +43,16 @@ _looked = False
 def _callback_slot() -> ctypes.c_void_p | None:
     """MuJoCo's ``mjcb_time`` global as a ctypes pointer (None if not found)."""
     global _slot, _looked
-    if not _looked:
-        _looked = True
+    if not _looked:  # looked up once; two threads doing it at once find the same
+        found = None
         folder = pathlib.Path(mujoco.__file__).resolve().parent
         for lib in sorted(folder.glob("libmujoco.so*")) + sorted(folder.glob("libmujoco*.dylib")):
             try:
-                _slot = ctypes.c_void_p.in_dll(ctypes.CDLL(str(lib)), "mjcb_time")
+                found = ctypes.c_void_p.in_dll(ctypes.CDLL(str(lib)), "mjcb_time")
                 break
             except (OSError, ValueError):
                 continue
+        _slot, _looked = found, True
     return _slot
 
 
@@ -63,26 +62,30 @@ def timer_callback() -> int | None:
     return None if slot is None else (slot.value or 0)
 
 
+def _take_off() -> int | None:
+    slot = _callback_slot()
+    assert slot is not None
+    saved = slot.value
+    slot.value = None
+    return saved
+
+
+def _put_back(saved: int | None) -> None:
+    slot = _callback_slot()
+    assert slot is not None
+    slot.value = saved
+
+
+_TIMER = CountedSetting(_take_off, _put_back)
+
+
 @contextlib.contextmanager
 def timer_off() -> Iterator[None]:
     """Run the block with MuJoCo's timer callback off (see the module doc); nests and
     overlaps across threads; the callback there before the first entry is restored
     when the last one leaves."""
-    global _users, _saved
-    slot = _callback_slot()
-    if slot is None:
+    if _callback_slot() is None:
         yield
         return
-    with _lock:
-        if _users == 0:
-            _saved = slot.value
-            slot.value = None
-        _users += 1
-    try:
+    with _TIMER.held():
         yield
-    finally:
-        with _lock:
-            _users -= 1
-            if _users == 0:
-                slot.value = _saved
-                _saved = None
