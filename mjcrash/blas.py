@@ -38,10 +38,14 @@ __all__ = ["on_one_blas_thread", "one_blas_thread"]
 
 
 def _release_claim() -> None:
-    """Let any thread change OpenBLAS's limit next (threadpoolctl's controlling thread)."""
-    from threadpoolctl import OpenBLASController
+    """Let any thread change OpenBLAS's limit next (threadpoolctl's controlling thread;
+    versions before 3.7 have no such claim: nothing to release)."""
+    import threadpoolctl
 
-    OpenBLASController.clear_controlling_thread(force=True)
+    controller = getattr(threadpoolctl, "OpenBLASController", None)
+    clear = getattr(controller, "clear_controlling_thread", None)
+    if clear is not None:
+        clear(force=True)
 
 
 def _limit() -> Any:

@@ -32,7 +32,6 @@ runner whatever ``executor`` says ("auto" and "threads" are accepted; "processes
 
 from __future__ import annotations
 
-import contextlib
 import json
 import logging
 import os
@@ -340,48 +339,44 @@ def run_sweep(base: Scenario, cases: Sequence[Mapping[str, float]] | Design,
     writer = _Writer(folder, len(todo), max(size // 4, 1), progress)
     t0 = time.perf_counter()
     ran = executor
-    blas = contextlib.ExitStack()
-    blas.enter_context(one_blas_thread())  # the cases are the parallelism (mjcrash.blas)
-    try:
-        rest = todo
-        if engine == "warp":  # one runner in this process: its worlds are the parallelism
-            ran = f"warp on {device}"
-            for start in range(0, len(rest), size):
-                writer.add(run_chunk_warp(scene, rest[start:start + size], device=device))
-            rest, executor = [], "threads"  # nothing is left for the executors below
-        elif executor == "auto":  # a first chunk on threads says what a case costs
-            probe = rest[:min(size, PROBE_PER_THREAD * nthread)] if nthread > 1 else rest[:size]
-            preload()  # the engine's import is not a case's cost
-            c0, w0 = time.process_time(), time.perf_counter()
-            writer.add(run_chunk(scene, probe, nthread))
-            n = max(len(probe), 1)
-            rest = rest[len(probe):]
-            ran = choose_executor(len(rest), nthread, (time.process_time() - c0) / n,
-                                  (time.perf_counter() - w0) / n, load=_load())
-            log.info("sweep: auto runs %d cases on %s after %d on threads", len(rest), ran,
-                     len(probe))
-            executor = ran  # type: ignore[assignment]
-            if ran == "processes":
-                ran = "threads, then processes"
-        if executor == "threads":
-            for start in range(0, len(rest), size):
-                writer.add(run_chunk(scene, rest[start:start + size], nthread))
-        elif executor == "processes":
-            # a few cases a task: a worker runs them as one mujoco.batch
-            per_task = max(1, min(16, len(rest) // (4 * nthread) or 1))
-            run_pool(scene, rest, nproc=nthread, per_task=per_task, logs=folder / LOGS,
-                     on_rows=writer.add, case_runner=case_runner, retries=retries,
-                     on_idle=writer.tick)
-        else:
-            _run_dask(scene, rest, writer, client, scheduler, retries, case_runner or run_case)
-    finally:
+    with one_blas_thread():  # the cases are the parallelism (mjcrash.blas)
         try:
+            rest = todo
+            if engine == "warp":  # one runner in this process: its worlds are the parallelism
+                ran = f"warp on {device}"
+                for start in range(0, len(rest), size):
+                    writer.add(run_chunk_warp(scene, rest[start:start + size], device=device))
+                rest, executor = [], "threads"  # nothing is left for the executors below
+            elif executor == "auto":  # a first chunk on threads says what a case costs
+                probe = rest[:min(size, PROBE_PER_THREAD * nthread)] if nthread > 1 else rest[:size]
+                preload()  # the engine's import is not a case's cost
+                c0, w0 = time.process_time(), time.perf_counter()
+                writer.add(run_chunk(scene, probe, nthread))
+                n = max(len(probe), 1)
+                rest = rest[len(probe):]
+                ran = choose_executor(len(rest), nthread, (time.process_time() - c0) / n,
+                                      (time.perf_counter() - w0) / n, load=_load())
+                log.info("sweep: auto runs %d cases on %s after %d on threads", len(rest), ran,
+                         len(probe))
+                executor = ran  # type: ignore[assignment]
+                if ran == "processes":
+                    ran = "threads, then processes"
+            if executor == "threads":
+                for start in range(0, len(rest), size):
+                    writer.add(run_chunk(scene, rest[start:start + size], nthread))
+            elif executor == "processes":
+                # a few cases a task: a worker runs them as one mujoco.batch
+                per_task = max(1, min(16, len(rest) // (4 * nthread) or 1))
+                run_pool(scene, rest, nproc=nthread, per_task=per_task, logs=folder / LOGS,
+                         on_rows=writer.add, case_runner=case_runner, retries=retries,
+                         on_idle=writer.tick)
+            else:
+                _run_dask(scene, rest, writer, client, scheduler, retries, case_runner or run_case)
+        finally:
             writer.flush()
             if retry_failed:
                 drop_superseded(folder, set(writer.keys) & failed_before)
             unify_parts(folder)
-        finally:
-            blas.close()
     _, failed_now = rows_by_status(read_table(folder))
     return SweepSummary(folder=folder, total=len(case_list), run=writer.finished,
                         skipped=skipped, failed=writer.failed, seconds=time.perf_counter() - t0,

@@ -75,3 +75,24 @@ def test_records_are_bit_for_bit_those_with_the_timer_on():
                                   err_msg="qpos differs with the timer off")
     np.testing.assert_array_equal(steps.actuator_force, out["actuator_force"][0],
                                   err_msg="actuator_force differs with the timer off")
+
+
+def test_the_recorder_steps_with_the_timer_off(monkeypatch):
+    """engine.record_many's rollout runs inside timer_off (not just any block)."""
+    import contextlib
+    import importlib
+
+    recorder = importlib.import_module("mjcrash.engine.record")  # the module, not the function
+
+    seen: list[int | None] = []
+    real = recorder.timer_off
+
+    @contextlib.contextmanager
+    def spy():
+        with real():
+            yield
+            seen.append(timer_callback())
+
+    monkeypatch.setattr(recorder, "timer_off", spy)
+    record(build(scenes.load("frontal_56kph")))
+    assert seen == [0], f"the rollout's timer callback: {seen} (expected one rollout, off)"
