@@ -27,12 +27,20 @@ from dataclasses import replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 from mjcrash import scenes  # noqa: E402
-from mjcrash.engine import simulate  # noqa: E402
+from mjcrash.engine import (
+    simulate,  # noqa: E402
+    vehicle3d,  # noqa: E402
+)
 from mjcrash.metrics import metrics  # noqa: E402
 from mjcrash.model import SCENARIO_TYPES_3D  # noqa: E402
 
 #: the cell widths run, as fractions of each scene's own
 FRACTIONS = (1.0, 0.5, 0.25)
+#: the scene whose interface the report's last section measures
+INTERFACE_SCENE = "rear_end_50kph"
+#: m, the capsule radius of that section's thin-capsule variant (the builder's radius
+#: at 25 mm cells, half the cell width)
+THIN_CAPSULE = 0.0125
 
 
 def scaled(sc, fraction: float, flank_slope: float | None = None):
@@ -45,6 +53,87 @@ def scaled(sc, fraction: float, flank_slope: float | None = None):
     if hasattr(sc, "vehicle_a"):
         return replace(sc, vehicle_a=narrow(sc.vehicle_a), vehicle_b=narrow(sc.vehicle_b))
     return replace(sc, vehicle=narrow(sc.vehicle))
+
+
+def cell_force_per_width(result, vehicle: str, cell) -> float:
+    """N/m, the peak over the run of the summed force of a cell's laws over its width."""
+    prefix = f"{vehicle}/{cell.name}/"
+    total = sum(v for k, v in result.channels.items()
+                if k.startswith(prefix) and k.endswith("/force"))
+    return float(max(total)) / cell.width
+
+
+def struck_deepest(sc, fraction: float) -> float:
+    """m, the deepest crush of the struck car's rear cells (rear_end_50kph)."""
+    r = simulate(scaled(sc, fraction))
+    b = scaled(sc, fraction).vehicle_b
+    return max(float(r.channels[f"{b.name}/{c.name}/crush"].max()) for c in b.row("rear"))
+
+
+def interface_section() -> list[str]:
+    """Where the crush's dependence on the cell width comes from, measured on
+    rear_end_50kph: the force per width of the striker's cell at its left rail's centre
+    against the struck cell facing it (a load that crosses the interface one to one
+    gives the same on both), and the struck rear's deepest crush with the rails' edges
+    on cell boundaries and with thinner capsules."""
+    sc = scenes.load(INTERFACE_SCENE)
+    a, b = sc.vehicle_a, sc.vehicle_b
+    rail = 0.5 * (a.path_edges[-3] + a.path_edges[-2])  # the left rail's centre
+    out = ["", f"## Where it comes from: the interface ({INTERFACE_SCENE})", "",
+           "Peak force per width over the run of the striker's front cell at the centre of "
+           f"its left rail (y = {1e3 * rail:.0f} mm) and of the struck car's rear cell "
+           "facing it; a load that crossed the interface cell to cell would give the same "
+           "on both sides.", "",
+           "| cells mm | striker kN/m | struck kN/m | struck / striker | striker crush mm | "
+           "struck crush mm |", "|---|---|---|---|---|---|"]
+    for f in FRACTIONS:
+        s = scaled(sc, f)
+        r = simulate(s)
+        fa = min(s.vehicle_a.row("front"), key=lambda c: abs(c.station - rail))
+        fb = min(s.vehicle_b.row("rear"), key=lambda c: abs(c.station - rail))
+        pa = cell_force_per_width(r, a.name, fa)
+        pb = cell_force_per_width(r, b.name, fb)
+        ca = float(r.channels[f"{a.name}/{fa.name}/crush"].max())
+        cb = float(r.channels[f"{b.name}/{fb.name}/crush"].max())
+        out.append(f"| {1e3 * fa.width:.0f} | {pa / 1e3:.0f} | {pb / 1e3:.0f} | "
+                   f"{pb / pa:.2f} | {1e3 * ca:.0f} | {1e3 * cb:.0f} |")
+        sys.stdout.write(out[-1] + "\n")
+    edges = (-0.9, -0.6, -0.4, 0.4, 0.6, 0.9)
+    aligned = replace(sc, vehicle_a=_on_edges(a, edges), vehicle_b=_on_edges(b, edges))
+    out += ["", "The struck rear's deepest cell (mm) at 100 / 50 / 25 mm cells, as built and "
+            "in two variants that remove a suspect:", "",
+            "| variant | deepest struck cell mm | change at 50 | change at 25 |",
+            "|---|---|---|---|"]
+    variants = [("as built", sc, None),
+                ("rails' edges on cell boundaries (both cars 1.8 m wide, paths at "
+                 "+-400 / 600 / 900 mm)", aligned, None),
+                (f"capsules {1e3 * THIN_CAPSULE:.1f} mm in radius at every width", sc,
+                 THIN_CAPSULE)]
+    for label, scene, radius in variants:
+        kept = vehicle3d.CAPSULE_RADIUS
+        try:
+            if radius is not None:
+                vehicle3d.CAPSULE_RADIUS = radius  # the builder's capsule radius (a probe)
+            deep = [struck_deepest(scene, f) for f in FRACTIONS]
+        finally:
+            vehicle3d.CAPSULE_RADIUS = kept
+        out.append(f"| {label} | {' / '.join(f'{1e3 * x:.0f}' for x in deep)} | "
+                   f"{change(deep[0], deep[1])} | {change(deep[0], deep[2])} |")
+        sys.stdout.write(out[-1] + "\n")
+    out += ["", "Reading: the struck cell behind the rail takes less per width than the rail "
+            "cell pushes with, and the rest goes to its neighbours through the contact: the "
+            "load crosses the interface spread over about a cell, that spread narrows with "
+            "the cells, and so the crush behind a stiff feature deepens as they narrow. The "
+            "variants show that neither the rails' edges falling inside cells nor the "
+            "capsules' radius is the cause. A lateral coupling with a length of its own, "
+            "wider than the cells, would set the spread instead (the front's bumper beam, "
+            "`[vehicle.planar.beam]`, is one, given per link)."]
+    return out
+
+
+def _on_edges(v, edges):
+    """The vehicle 1.8 m wide with its paths' edges at ``edges`` (m)."""
+    return replace(v, vehicle=replace(v.v, width=1.8), path_edges=edges)
 
 
 def change(a: float, b: float) -> str:
@@ -83,6 +172,8 @@ def main() -> int:
                 f"{' / '.join(f'{1e3 * x:.0f}' for x in cmax)} | "
                 f"{change(cmax[0], cmax[1])} | {change(cmax[0], cmax[2])} |")
             sys.stdout.write(lines[-1] + "\n")
+    if slope is None:
+        lines += interface_section()
     name = "cell_convergence.md" if slope is None else "cell_convergence_flanks.md"
     out = Path(__file__).resolve().parent / "report" / name
     out.parent.mkdir(parents=True, exist_ok=True)
