@@ -26,7 +26,9 @@ def readme_numbers(pattern: str) -> tuple[float, ...]:
 
 def table_rows(report: str) -> list[dict[str, str]]:
     """The rows of a report's first markdown table, as {header: cell}."""
-    lines = [ln for ln in (REPORT / report).read_text().splitlines() if ln.startswith("|")]
+    text = (REPORT / report).read_text()
+    start = text.index("\n|") + 1
+    lines = text[start:].split("\n\n", 1)[0].splitlines()
     head = [c.strip() for c in lines[0].strip("|").split("|")]
     return [dict(zip(head, (c.strip() for c in ln.strip("|").split("|")), strict=True))
             for ln in lines[2:] if not ln.startswith("|---")]
