@@ -12,7 +12,9 @@ when the cells are halved (the issue's criterion: below 1 %) and quartered (an
 estimate of the default's discretisation error against a finer outline). Writes
 ``analysis/report/cell_convergence.md``; with ``--flanks SLOPE`` every vehicle's
 groove flanks are set to that slope (``Outline.flank_slope``) and the report is
-``cell_convergence_flanks.md``.
+``cell_convergence_flanks.md``; with ``--beam N`` every vehicle gets beams of shear
+stiffness N on every row (front, rear, sides: :mod:`mjcrash.model.beam`) and the report is
+``cell_convergence_beam.md``.
 tests/test_impact3d.py holds the scenes with flat partners to 1 %.
 """
 
@@ -32,7 +34,10 @@ from mjcrash.engine import (
     vehicle3d,  # noqa: E402
 )
 from mjcrash.metrics import metrics  # noqa: E402
-from mjcrash.model import SCENARIO_TYPES_3D  # noqa: E402
+from mjcrash.model import (
+    SCENARIO_TYPES_3D,  # noqa: E402
+    BumperBeam,  # noqa: E402
+)
 
 #: the cell widths run, as fractions of each scene's own
 FRACTIONS = (1.0, 0.5, 0.25)
@@ -43,13 +48,19 @@ INTERFACE_SCENE = "rear_end_50kph"
 THIN_CAPSULE = 0.0125
 
 
-def scaled(sc, fraction: float, flank_slope: float | None = None):
+def scaled(sc, fraction: float, flank_slope: float | None = None,
+           beam_shear: float | None = None):
     """The scene with every vehicle's cells ``fraction`` as wide (and its groove flanks'
-    slope ``flank_slope``, None: as they are)."""
+    slope ``flank_slope``, None: as they are; with ``beam_shear`` N, beams of that shear
+    stiffness on every row, :mod:`mjcrash.model.beam`)."""
     def narrow(v):
         slope = v.outline.flank_slope if flank_slope is None else flank_slope
-        return replace(v, outline=replace(v.outline, flank_slope=slope,
-                                          cell_width=fraction * v.outline.cell_width))
+        out = replace(v, outline=replace(v.outline, flank_slope=slope,
+                                         cell_width=fraction * v.outline.cell_width))
+        if beam_shear is not None:
+            beam = BumperBeam(shear_stiffness=beam_shear)
+            out = replace(out, beam=beam, rear_beam=beam, side_beam=beam)
+        return out
     if hasattr(sc, "vehicle_a"):
         return replace(sc, vehicle_a=narrow(sc.vehicle_a), vehicle_b=narrow(sc.vehicle_b))
     return replace(sc, vehicle=narrow(sc.vehicle))
@@ -143,14 +154,21 @@ def change(a: float, b: float) -> str:
 def main() -> int:
     args = sys.argv[1:]
     slope = float(args[args.index("--flanks") + 1]) if "--flanks" in args else None
-    how = "" if slope is None else f" --flanks {slope:g}"
-    lines = ["# Convergence in the cell width" + ("" if slope is None else
-                                                  f", groove flanks of slope {slope:g}"), "",
+    shear = float(args[args.index("--beam") + 1]) if "--beam" in args else None
+    how = ("" if slope is None else f" --flanks {slope:g}") + \
+        ("" if shear is None else f" --beam {shear:g}")
+    title = ["" if slope is None else f"groove flanks of slope {slope:g}",
+             "" if shear is None else f"beams of {shear / 1e3:g} kN on every row"]
+    what = [f"groove flanks of slope {slope:g} on its front and rear rows" if slope else "",
+            f"beams on every row (front, rear, sides) of shear stiffness {shear / 1e3:g} kN "
+            "(`BumperBeam.shear_stiffness`: links of that over the cells' pitch)" if shear
+            else ""]
+    lines = ["# Convergence in the cell width" + "".join(f", {t}" for t in title if t), "",
              f"Written by `python analysis/cell_convergence.py{how}` (see its docstring): each "
              "built-in 3D scene at its cell width (100 mm in every built-in scene), at half "
              "of it and at a quarter; the changes are from the default"
-             + ("." if slope is None else f"; every vehicle with groove flanks of slope "
-                                           f"{slope:g} on its front and rear rows."), "",
+             + ("; every vehicle with " + " and ".join(w for w in what if w) + "."
+                if any(what) else "."), "",
              "| scene | vehicle | delta-V m/s at 100 / 50 / 25 mm | change at 50 | "
              "change at 25 | deepest cell mm at 100 / 50 / 25 mm | change at 50 | "
              "change at 25 | C-max mm at 100 / 50 / 25 mm | change at 50 | change at 25 |",
@@ -159,7 +177,7 @@ def main() -> int:
         sc = scenes.load(name)
         if sc.kind not in SCENARIO_TYPES_3D:
             continue
-        runs = [metrics(simulate(scaled(sc, f, slope))) for f in FRACTIONS]
+        runs = [metrics(simulate(scaled(sc, f, slope, shear))) for f in FRACTIONS]
         for vs in zip(*(r.vehicles for r in runs), strict=True):
             dv = [v.delta_v_resultant for v in vs]
             deep = [v.max_cell_crush for v in vs]
@@ -172,9 +190,10 @@ def main() -> int:
                 f"{' / '.join(f'{1e3 * x:.0f}' for x in cmax)} | "
                 f"{change(cmax[0], cmax[1])} | {change(cmax[0], cmax[2])} |")
             sys.stdout.write(lines[-1] + "\n")
-    if slope is None:
+    if slope is None and shear is None:
         lines += interface_section()
-    name = "cell_convergence.md" if slope is None else "cell_convergence_flanks.md"
+    name = "cell_convergence" + ("" if slope is None else "_flanks") + \
+        ("" if shear is None else "_beam") + ".md"
     out = Path(__file__).resolve().parent / "report" / name
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(lines) + "\n")

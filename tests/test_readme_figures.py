@@ -43,6 +43,17 @@ def test_struck_rear_convergence_is_the_reports() -> None:
     assert said == measured, f"README {said} mm, cell_convergence.md {measured} mm"
 
 
+def test_struck_rear_with_beams_is_the_beam_report() -> None:
+    said = readme_numbers(r"with 90 kN on every row .*? the struck rear reads (\d+) / (\d+) / "
+                          r"(\d+) mm")
+    (row,) = [r for r in table_rows("cell_convergence_beam.md")
+              if r["scene"] == "rear_end_50kph" and r["vehicle"] == "other"]
+    measured = tuple(float(x) for x in row["deepest cell mm at 100 / 50 / 25 mm"].split(" / "))
+    assert said == measured, f"README {said} mm, cell_convergence_beam.md {measured} mm"
+    head = (REPORT / "cell_convergence_beam.md").read_text()
+    assert "--beam 90000`" in head and "shear stiffness 90 kN" in head, "the report's beam"
+
+
 def test_rows_a_step_and_stand_off_are_bench_3d() -> None:
     (rows,) = readme_numbers(r"`car_to_car_offset_50kph`: (\d+) rows a step")
     table = table_rows("bench_3d.md")

@@ -33,7 +33,12 @@ as it is) and every damping rate, and (b) one tenth of the highest frequency wit
 crush laws at their unloading stiffness (n k_u). So the loading pulse is resolved at
 h omega <= 0.1 and the unloading branches, which drop a cell's force to its permanent
 set within F/k_u (a fraction of a millimetre) and hold F^2/(2 k_u) of elastic energy,
-at h omega <= 1 (stable; semi-implicit Euler's limit is 2). Contact: tau = 1/omega_max.
+at h omega <= 1 (stable; semi-implicit Euler's limit is 2). A bumper beam's links
+(:mod:`mjcrash.model.beam`) count in (b) too, at their stiffness: they join light cells
+to each other, and the fast modes they make (the cells moving against their
+neighbours) carry no part of the crash pulse, so they are held stable rather than
+resolved; the energy ledger still closes on them (tests/engine/test_beam.py). Contact:
+tau = 1/omega_max.
 """
 
 from __future__ import annotations
@@ -174,7 +179,9 @@ def shape_body(name: str) -> str:
 def _loading_stiffness(p: PendingElement) -> tuple[float, float]:
     """(loading, unloading) stiffness N/m of a pending law for the timestep rule."""
     e = p.element
-    if p.beam is None and isinstance(e, Crush):
+    if p.beam is not None:  # under the unloading rule (the module docstring)
+        return 0.0, p.beam.k
+    if isinstance(e, Crush):
         slopes = [
             (f1 - f0) / (d1 - d0)
             for (d0, f0), (d1, f1) in zip(e.loading, e.loading[1:], strict=False)

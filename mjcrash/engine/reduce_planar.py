@@ -33,7 +33,8 @@ Channels (SI, rad) added to the 1-D ones:
   the struck side's intrusion), ``<veh>/<row>/structure/force|absorbed|elastic`` (side
   and rear rows, summed) and the sums of the front elements' copies
   ``<veh>/<element>/force|absorbed|elastic`` (deflection: share-weighted mean), so the
-  1-D metrics apply; bumper beams ``<veh>/beam<j>/...`` (between front cells j, j+1).
+  1-D metrics apply; beams ``<veh>/beam<j>/...`` (between front cells j, j+1), and
+  ``beam_rear<j>``, ``beam_left<j>``, ``beam_right<j>`` along those rows.
 * Front wheel lumps (:mod:`mjcrash.model.wheel`; ``wheel0`` left, ``wheel1`` right, only
   with an enabled wheel): ``<veh>/wheel<j>/travel`` (m, its rearward displacement
   relative to the body, >= 0), ``/travel_rate`` (m/s) and ``/set`` (m, its law's

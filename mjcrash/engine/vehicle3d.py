@@ -100,7 +100,11 @@ Laws (fixed tendons, deflection = coef . qpos): front cells carry their shares o
 vehicle's front elements (``<veh>/<row><j>/<element>``, the end that was ``barrier`` the
 cell), side and rear cells their CRASH3 law (``<veh>/<row><j>/structure``), riders the
 vehicle's other elements as in 1-D, neighbouring front cells the bumper beam
-(``<veh>/beam<j>``), wheels their stop (``<veh>/wheel<j>/stop``).
+(``<veh>/beam<j>``), neighbouring rear and side cells the rear and side ones
+(``<veh>/beam_rear<j>``, ``beam_left<j>``, ``beam_right<j>``; a side cell's slide is
+along its row's normal whether or not it rides on a corner cell, so a link on the two
+cells' own slides is their relative crush), each link ``BumperBeam.link_stiffness`` of
+the cells' pitch (:mod:`mjcrash.model.beam`), wheels their stop (``<veh>/wheel<j>/stop``).
 
 Tyres (chosen: a planar friction law, not ground contact under gravity; gravity stays
 off): each of the four tyres is a site on the body at its axle and track position and
@@ -113,7 +117,7 @@ from the weight distribution between the axles (no load transfer).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
@@ -469,15 +473,20 @@ def _laws(veh: Vehicle3D, cell_laws: dict[str, tuple[AnyElement, ...]],
                 name=f"{name}/{cell.name}/{law_name}", vehicle=name, element=e,
                 coefs=coefs_of(e), channel=f"{name}/{cell.name}/{law_name}", source=source,
                 path=cell.index, share=cell.share if cell.row == "front" else 1.0))
-    beam = veh.beam
-    if beam.k > 0.0 or beam.c > 0.0:
-        fronts = veh.row("front")
-        for j in range(len(fronts) - 1):
+    beams = (("front", veh.beam, "beam"), ("rear", veh.rear_beam, "beam_rear"),
+             ("left", veh.side_beam, "beam_left"), ("right", veh.side_beam, "beam_right"))
+    for row, beam, prefix in beams:
+        if not beam.enabled:
+            continue
+        cells = veh.row(row)
+        for j in range(len(cells) - 1):
+            pitch = abs(cells[j + 1].station - cells[j].station)
+            link = replace(beam, k=beam.link_stiffness(pitch), shear_stiffness=0.0)
             pending.append(PendingElement(
-                name=f"{name}/beam{j}", vehicle=name, element=None,
-                coefs={cell_joint(name, fronts[j]): -1.0,
-                       cell_joint(name, fronts[j + 1]): 1.0},
-                channel=f"{name}/beam{j}", path=j, beam=beam))
+                name=f"{name}/{prefix}{j}", vehicle=name, element=None,
+                coefs={cell_joint(name, cells[j]): -1.0,
+                       cell_joint(name, cells[j + 1]): 1.0},
+                channel=f"{name}/{prefix}{j}", path=j, beam=link))
     for w in veh.wheels:
         for e in veh.wheel_elements(w):
             pending.append(PendingElement(

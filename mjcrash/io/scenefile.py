@@ -48,8 +48,10 @@ result stores as metadata and what sweeps modify. ``loads(dumps(s)) == s``.
 3D scenes (:mod:`mjcrash.model.planar`: ``type = "barrier_3d"`` or ``"vehicle_to_vehicle_3d"``)
 use the same [[vehicle]] tables (a 1-D vehicle description as it is) plus an optional
 ``[vehicle.planar]`` table (the :class:`~mjcrash.model.Vehicle3D` fields: paths,
-path_edges, path_shares, yaw_inertia, ...) with an optional ``[vehicle.planar.beam]``
-(:class:`~mjcrash.model.BumperBeam`) and ``[vehicle.planar.outline]``
+path_edges, path_shares, yaw_inertia, ...) with optional ``[vehicle.planar.beam]`` and
+``[vehicle.planar.rear_beam]``, ``[vehicle.planar.side_beam]``
+(:class:`~mjcrash.model.BumperBeam`) and
+``[vehicle.planar.outline]``
 (:class:`~mjcrash.model.Outline`: cell width, CRASH3 side and rear coefficients
 ``side_a = "62 kN/m"``, ``side_b = 0.95e6`` in N/m^2, ...) and ``[vehicle.planar.wheel]``
 (:class:`~mjcrash.model.Wheel`: the front wheel lumps; the table turns them on with
@@ -167,7 +169,8 @@ def _fields_of(cls: type) -> Mapping[str, Field]:
 #: (fields not listed are structural: Vehicle.masses/elements are
 #: [[vehicle.mass]]/[[vehicle.element]], a scenario's vehicles are [[vehicle]],
 #: SledTest.pulse is [pulse], BarrierImpact3D.barrier is [barrier], Vehicle3D.vehicle is
-#: the [[vehicle]] itself, Vehicle3D.beam, .outline and .wheel are [vehicle.planar.beam],
+#: the [[vehicle]] itself, Vehicle3D.beam, .rear_beam, .side_beam, .outline and .wheel
+#: are [vehicle.planar.beam], [vehicle.planar.rear_beam], [vehicle.planar.side_beam],
 #: [vehicle.planar.outline] and [vehicle.planar.wheel]).
 FIELDS: Mapping[type, Mapping[str, Field]] = MappingProxyType({
     cls: _fields_of(cls)
@@ -190,10 +193,13 @@ BARRIER_FIELDS: Mapping[type, str] = MappingProxyType({BarrierImpact3D: "barrier
 #: every scenario type a scene file may name
 ALL_SCENARIO_TYPES: Mapping[str, type[Scenario]] = MappingProxyType({**SCENARIO_TYPES,
                                                            **SCENARIO_TYPES_3D})
-#: the [vehicle.planar] table of a 3D scene's vehicle, its [vehicle.planar.beam] and
-#: its [vehicle.planar.outline] and [vehicle.planar.wheel]
+#: the [vehicle.planar] table of a 3D scene's vehicle, its [vehicle.planar.beam],
+#: [vehicle.planar.rear_beam], [vehicle.planar.side_beam], [vehicle.planar.outline] and
+#: [vehicle.planar.wheel]
 PLANAR = "planar"
 BEAM = "beam"
+REAR_BEAM = "rear_beam"
+SIDE_BEAM = "side_beam"
 OUTLINE = "outline"
 WHEEL = "wheel"
 #: scenario class -> its pulse field, filled from [pulse]
@@ -442,12 +448,13 @@ def _read_vehicle3d(table: Mapping[str, Any], source: str, path: str) -> Vehicle
     ppath = _join(path, PLANAR)
     planar = _table(table.get(PLANAR, {}), source, ppath, "[vehicle.planar]")
     kwargs = _read_fields(Vehicle3D, planar, source, ppath, "[vehicle.planar]",
-                          extra=(BEAM, OUTLINE, WHEEL))
-    if BEAM in planar:
-        bpath = _join(ppath, BEAM)
-        beam = _table(planar[BEAM], source, bpath, "[vehicle.planar.beam]")
-        kwargs[BEAM] = _construct(BumperBeam, _read_fields(BumperBeam, beam, source, bpath,
-                                                           "a bumper beam"), source, bpath)
+                          extra=(BEAM, REAR_BEAM, SIDE_BEAM, OUTLINE, WHEEL))
+    for key in (BEAM, REAR_BEAM, SIDE_BEAM):
+        if key in planar:
+            bpath = _join(ppath, key)
+            beam = _table(planar[key], source, bpath, f"[vehicle.planar.{key}]")
+            kwargs[key] = _construct(BumperBeam, _read_fields(
+                BumperBeam, beam, source, bpath, "a bumper beam"), source, bpath)
     if OUTLINE in planar:
         opath = _join(ppath, OUTLINE)
         outline = _table(planar[OUTLINE], source, opath, "[vehicle.planar.outline]")
@@ -623,6 +630,8 @@ def _write_vehicle3d(v: Vehicle3D) -> dict[str, Any]:
     out = _write_vehicle(v.vehicle)
     planar = _write_fields(v)
     planar[BEAM] = _write_fields(v.beam)
+    planar[REAR_BEAM] = _write_fields(v.rear_beam)
+    planar[SIDE_BEAM] = _write_fields(v.side_beam)
     planar[OUTLINE] = _write_fields(v.outline)
     if v.wheel is not None:  # TOML has no null: no table, no wheel
         planar[WHEEL] = _write_fields(v.wheel)
@@ -685,9 +694,10 @@ def dumps(scenario: Scenario) -> str:
     """TOML text of ``scenario`` in SI numbers (kg, m, s, N, ...); ``loads(dumps(s)) == s``.
 
     The layout is the scene-file layout ([scenario], [barrier], [[vehicle]],
-    [vehicle.planar], [vehicle.planar.beam], [vehicle.planar.outline],
-    [vehicle.planar.wheel], [[vehicle.mass]], [[vehicle.element]],
-    [pulse]); values are written with tomli_w (angles in rad).
+    [vehicle.planar], [vehicle.planar.beam], [vehicle.planar.rear_beam],
+    [vehicle.planar.side_beam], [vehicle.planar.outline], [vehicle.planar.wheel],
+    [[vehicle.mass]], [[vehicle.element]], [pulse]); values are written with tomli_w
+    (angles in rad).
     """
     d = to_dict(scenario)
     chunks = ["# mjcrash scene; numbers in SI units (kg, m, s, N, N/m, N s/m, rad)\n",
@@ -699,9 +709,10 @@ def dumps(scenario: Scenario) -> str:
                if k not in VEHICLE_CHILDREN.values() and k != PLANAR}
         chunks.append(_chunk("[[vehicle]]", own))
         if PLANAR in v:
-            planar = {k: x for k, x in v[PLANAR].items() if k not in (BEAM, OUTLINE, WHEEL)}
+            subs = (BEAM, REAR_BEAM, SIDE_BEAM, OUTLINE, WHEEL)
+            planar = {k: x for k, x in v[PLANAR].items() if k not in subs}
             chunks.append(_chunk(f"[vehicle.{PLANAR}]", planar))
-            for sub in (BEAM, OUTLINE, WHEEL):
+            for sub in subs:
                 if sub in v[PLANAR]:
                     chunks.append(_chunk(f"[vehicle.{PLANAR}.{sub}]", v[PLANAR][sub]))
         chunks.extend(_chunk("[[vehicle.mass]]", m) for m in v["mass"])

@@ -51,6 +51,7 @@ from .barriers import (
     Side,
     side_name,
 )
+from .beam import BumperBeam
 from .checks import fail as _fail
 from .checks import finite as _finite
 from .checks import nonnegative as _nonnegative
@@ -81,6 +82,8 @@ __all__ = [
 G0 = 9.80665
 #: names a 3D vehicle reserves for its channels (besides <row><i>, beam<i>, face<i>)
 RESERVED = ("body", "tyres", "contact")
+#: a vehicle's beam links' channel prefixes (<veh>/<prefix><j>), by the row they join
+BEAM_PREFIXES = ("beam", "beam_rear", "beam_left", "beam_right")
 #: m, z band of the cells' capsules (the bumper height)
 CELL_Z = 0.5
 #: m, lower edge of the deformable barrier's face above the ground
@@ -107,7 +110,7 @@ def _count(owner: str, name: str, value: object, lo: int, hi: int) -> int:
 def _reserved(name: str) -> bool:
     if name in RESERVED:
         return True
-    for prefix in ROWS + ("beam", "face", "wheel"):
+    for prefix in ROWS + BEAM_PREFIXES + ("face", "wheel"):
         if name.startswith(prefix) and name[len(prefix):].isdigit():
             return True
     return False
@@ -115,31 +118,6 @@ def _reserved(name: str) -> bool:
 
 # ---------------------------------------------------------------------------------
 # The vehicle
-
-
-@dataclass(frozen=True, kw_only=True)
-class BumperBeam:
-    """The bumper beam between two neighbouring front cells.
-
-    A bilateral elastic, perfectly plastic spring on the cells' relative crush (MuJoCo
-    tendon spring with ``springyield``), with viscous damping, so that a narrow pole
-    also loads the cells beside it. Values per link (one link per pair of neighbours).
-
-    Attributes:
-        k: N/m, stiffness of one link (0: no beam, the default).
-        yield_force: N, force at which the link bends plastically (> 0).
-        c: N s/m, damping of one link.
-    """
-
-    k: float = field(default=0.0, metadata=quantity("stiffness"))
-    yield_force: float = field(default=15.0e3, metadata=quantity("force"))
-    c: float = field(default=0.0, metadata=quantity("damping"))
-
-    def __post_init__(self) -> None:
-        o = "BumperBeam"
-        object.__setattr__(self, "k", _nonnegative(o, "k", self.k))
-        object.__setattr__(self, "yield_force", _positive(o, "yield_force", self.yield_force))
-        object.__setattr__(self, "c", _nonnegative(o, "c", self.c))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -154,7 +132,11 @@ class Vehicle3D:
             values, increasing, from -width/2 to +width/2); None: equal widths.
         path_shares: fraction of the front elements each path carries (sum 1); None:
             the two outer paths (the rails) twice as much as each inner one.
-        beam: the bumper beam between neighbouring front cells.
+        beam: the bumper beam between neighbouring front cells
+            (:class:`~mjcrash.model.beam.BumperBeam`; off by default, as the built-in
+            scenes have it: no test here sets its stiffness).
+        rear_beam: the same between neighbouring rear cells (off by default).
+        side_beam: the same along each side's cells (sill, door beams; off by default).
         body: the mass that is the rigid body; None: the vehicle's reference mass.
         yaw_inertia: kg m^2, of the whole vehicle about its centre of mass; None:
             from the outline box (length x width x height) through trimesh.
@@ -179,6 +161,8 @@ class Vehicle3D:
     path_edges: tuple[float, ...] | None = field(default=None, metadata=series("length"))
     path_shares: tuple[float, ...] | None = field(default=None, metadata=series("dimensionless"))
     beam: BumperBeam = field(default_factory=BumperBeam)
+    rear_beam: BumperBeam = field(default_factory=BumperBeam)
+    side_beam: BumperBeam = field(default_factory=BumperBeam)
     body: str | None = field(default=None, metadata=TEXT)
     yaw_inertia: float | None = field(default=None, metadata=INERTIA)
     cg_to_front: float | None = field(default=None, metadata=quantity("length"))
@@ -224,8 +208,9 @@ class Vehicle3D:
                 _fail(o, "path_shares", self.path_shares,
                       f"must add up to 1 (they add up to {sum(shares):.12g})")
             object.__setattr__(self, "path_shares", shares)
-        if not isinstance(self.beam, BumperBeam):
-            _fail(o, "beam", self.beam, "must be a BumperBeam")
+        for attr in ("beam", "rear_beam", "side_beam"):
+            if not isinstance(getattr(self, attr), BumperBeam):
+                _fail(o, attr, getattr(self, attr), "must be a BumperBeam")
         if not isinstance(self.outline, Outline):
             _fail(o, "outline", self.outline, "must be an Outline")
         if self.wheel is not None and not isinstance(self.wheel, Wheel):
@@ -249,7 +234,7 @@ class Vehicle3D:
             _fail(o, "vehicle", v.name, f"elements end on 'sled' ({v.ends(SLED)[0].name}); "
                   "a 3D vehicle's front ends on 'barrier'")
         words = "body, tyres, contact, front<i>, left<i>, right<i>, rear<i>, beam<i>, " \
-                "face<i>, wheel<i>"
+                "beam_rear<i>, beam_left<i>, beam_right<i>, face<i>, wheel<i>"
         for m in v.masses:
             if _reserved(m.name) and m.name != self.body_mass:
                 _fail(o, "vehicle", m.name, f"mass name {m.name!r} is reserved in 3D scenes "

@@ -105,7 +105,7 @@ def test_layout_of_a_3d_file() -> None:
 
 def test_fields_table_covers_every_3d_dataclass_field() -> None:
     structural = {
-        Vehicle3D: {"vehicle", "beam", "outline", "wheel"},
+        Vehicle3D: {"vehicle", "beam", "rear_beam", "side_beam", "outline", "wheel"},
         BarrierImpact3D: {"vehicle", "barrier"},
         VehicleImpact3D: {"vehicle_a", "vehicle_b"},
     }

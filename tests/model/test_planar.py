@@ -71,6 +71,11 @@ def pair(**kw) -> VehicleImpact3D:
         ),
         (lambda: BumperBeam(k=-1.0), r"BumperBeam\.k = -1\.0: must be >= 0"),
         (lambda: BumperBeam(yield_force=0.0), r"BumperBeam\.yield_force = 0\.0: must be > 0"),
+        (lambda: BumperBeam(shear_stiffness=-1.0), r"BumperBeam\.shear_stiffness = -1\.0: must be "
+                                                   r">= 0"),
+        (lambda: BumperBeam(k=1e6, shear_stiffness=9e4),
+         r"BumperBeam\.shear_stiffness = 90000\.0: give k \(per link, 1e\+06 N/m\) or "
+         r"shear_stiffness \(per unit slope, N\), not both"),
         (lambda: Outline(cell_width=0.0), r"Outline\.cell_width = 0\.0: must be > 0"),
         (lambda: Outline(front_mass=0.3), r"Outline\.front_mass = 0\.3: must be < 0\.2"),
         (lambda: Outline(vehicle_class="tank"), r"Outline\.vehicle_class = 'tank': must be one of"),
