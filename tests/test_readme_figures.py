@@ -8,6 +8,8 @@ import math
 import re
 from pathlib import Path
 
+import pytest
+
 from mjcrash import scenes
 from mjcrash.engine import simulate
 from mjcrash.occupant_ride import cabin_pulse
@@ -34,22 +36,26 @@ def table_rows(report: str) -> list[dict[str, str]]:
             for ln in lines[2:] if not ln.startswith("|---")]
 
 
-def test_struck_rear_convergence_is_the_reports() -> None:
-    said = readme_numbers(r"`rear_end_50kph`'s struck rear: (\d+) / (\d+) / (\d+) mm at 100 / "
-                          r"50 / 25 mm cells")
-    (row,) = [r for r in table_rows("cell_convergence.md")
+def struck_rear_deepest(report: str) -> tuple[float, ...]:
+    """rear_end_50kph's struck rear, deepest cell mm at 100 / 50 / 25 mm, in a
+    convergence report."""
+    (row,) = [r for r in table_rows(report)
               if r["scene"] == "rear_end_50kph" and r["vehicle"] == "other"]
-    measured = tuple(float(x) for x in row["deepest cell mm at 100 / 50 / 25 mm"].split(" / "))
-    assert said == measured, f"README {said} mm, cell_convergence.md {measured} mm"
+    return tuple(float(x) for x in row["deepest cell mm at 100 / 50 / 25 mm"].split(" / "))
 
 
-def test_struck_rear_with_beams_is_the_beam_report() -> None:
-    said = readme_numbers(r"with 90 kN on every row .*? the struck rear reads (\d+) / (\d+) / "
-                          r"(\d+) mm")
-    (row,) = [r for r in table_rows("cell_convergence_beam.md")
-              if r["scene"] == "rear_end_50kph" and r["vehicle"] == "other"]
-    measured = tuple(float(x) for x in row["deepest cell mm at 100 / 50 / 25 mm"].split(" / "))
-    assert said == measured, f"README {said} mm, cell_convergence_beam.md {measured} mm"
+@pytest.mark.parametrize("phrase,report", [
+    (r"`rear_end_50kph`'s struck rear: (\d+) / (\d+) / (\d+) mm at 100 / 50 / 25 mm cells",
+     "cell_convergence.md"),
+    (r"with 90 kN on every row .*? the struck rear reads (\d+) / (\d+) / (\d+) mm",
+     "cell_convergence_beam.md"),
+])
+def test_struck_rear_convergence_is_the_reports(phrase: str, report: str) -> None:
+    said, measured = readme_numbers(phrase), struck_rear_deepest(report)
+    assert said == measured, f"README {said} mm, {report} {measured} mm"
+
+
+def test_the_beam_report_has_the_readmes_beam() -> None:
     head = (REPORT / "cell_convergence_beam.md").read_text()
     assert "--beam 90000`" in head and "shear stiffness 90 kN" in head, "the report's beam"
 
