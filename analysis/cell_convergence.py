@@ -1,5 +1,9 @@
 """Convergence in the cell width: every built-in 3D scene at the default cell width
-(100 mm), at half of it and at a quarter, side by side.
+(100 mm), at half of it and at a quarter, side by side. A deformable barrier's face
+strips are the other side of the same interface, so they are refined with the cells
+(``segments`` halved in width with them, at most 40): refining the cells alone leaves
+the interface as coarse as the face (measured on ``moderate_overlap_64kph``: the
+deepest cell grows 17 % at 50 mm cells against a 10-strip face, 0.4 % with 20 strips).
 
 Run it from the repository root (several minutes on a 2-core box)::
 
@@ -29,18 +33,14 @@ from dataclasses import replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 from mjcrash import scenes  # noqa: E402
-from mjcrash.engine import (
-    simulate,  # noqa: E402
-    vehicle3d,  # noqa: E402
-)
+from mjcrash.engine import simulate, vehicle3d  # noqa: E402
 from mjcrash.metrics import metrics  # noqa: E402
-from mjcrash.model import (
-    SCENARIO_TYPES_3D,  # noqa: E402
-    BumperBeam,  # noqa: E402
-)
+from mjcrash.model import SCENARIO_TYPES_3D, BumperBeam, DeformableBarrier  # noqa: E402
 
 #: the cell widths run, as fractions of each scene's own
 FRACTIONS = (1.0, 0.5, 0.25)
+#: the most face strips a deformable barrier takes (DeformableBarrier.segments)
+MAX_SEGMENTS = 40
 #: the scene whose interface the report's last section measures
 INTERFACE_SCENE = "rear_end_50kph"
 #: m, the capsule radius of that section's thin-capsule variant (the builder's radius
@@ -50,9 +50,10 @@ THIN_CAPSULE = 0.0125
 
 def scaled(sc, fraction: float, flank_slope: float | None = None,
            beam_shear: float | None = None):
-    """The scene with every vehicle's cells ``fraction`` as wide (and its groove flanks'
-    slope ``flank_slope``, None: as they are; with ``beam_shear`` N, beams of that shear
-    stiffness on every row, :mod:`mjcrash.model.beam`)."""
+    """The scene with every vehicle's cells ``fraction`` as wide, and a deformable
+    barrier's face strips with them (groove flanks' slope ``flank_slope``, None: as they
+    are; with ``beam_shear`` N, beams of that shear stiffness on every row,
+    :mod:`mjcrash.model.beam`)."""
     def narrow(v):
         slope = v.outline.flank_slope if flank_slope is None else flank_slope
         out = replace(v, outline=replace(v.outline, flank_slope=slope,
@@ -63,7 +64,11 @@ def scaled(sc, fraction: float, flank_slope: float | None = None,
         return out
     if hasattr(sc, "vehicle_a"):
         return replace(sc, vehicle_a=narrow(sc.vehicle_a), vehicle_b=narrow(sc.vehicle_b))
-    return replace(sc, vehicle=narrow(sc.vehicle))
+    barrier = sc.barrier
+    if isinstance(barrier, DeformableBarrier):  # its face strips are refined with the cells
+        barrier = replace(barrier, segments=min(MAX_SEGMENTS,
+                                                round(barrier.segments / fraction)))
+    return replace(sc, vehicle=narrow(sc.vehicle), barrier=barrier)
 
 
 def cell_force_per_width(result, vehicle: str, cell) -> float:
