@@ -15,7 +15,8 @@ Here (network; the device's Python, 3.12, to build the plugin for it)::
     python analysis/gpu_kit.py pack [--python-exe /root/.pyenv/versions/3.12.1/bin/python]
 
 writes ``.gpu/part1`` and ``.gpu/part2`` (git-ignored), each under the call's limit
-beside the working tree, and prints the two device calls::
+beside the working tree as it is then (part 1 fills what the tree leaves, less
+:data:`MARGIN`: pack again after the tree has grown), and prints the two device calls::
 
     run(carry=[".gpu/part1"], command="python3 analysis/gpu_kit.py device --part 1")
     run(carry=[".gpu/part2"], command="python3 analysis/gpu_kit.py device --part 2")
