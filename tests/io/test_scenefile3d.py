@@ -42,7 +42,9 @@ OUTLINE = Outline(cell_width=0.08, front_mass=0.01, side_mass=0.012, rear_mass=0
                   side_b=1.2e6, rear_a=5e4, rear_b=8e5, unloading=150.0, pillar_factor=2.5,
                   pillar_width=0.15, b_pillar=2.3, fender_factor=0.7)
 FULL = v3(paths=3, path_edges=(-0.92, -0.3, 0.4, 0.92), path_shares=(0.4, 0.25, 0.35),
-          beam=BumperBeam(k=4e5, yield_force=2.5e4, c=50.0), body="cabin",
+          beam=BumperBeam(k=4e5, yield_force=2.5e4, c=50.0),
+          rear_beam=BumperBeam(shear_stiffness=8e4), side_beam=BumperBeam(
+              shear_stiffness=6e4, yield_force=4e4, c=20.0), body="cabin",
           yaw_inertia=2900.0, cg_to_front=2.1, crush_zone=1.2, wheelbase=2.7, track=1.5,
           braked=True, outline=OUTLINE)
 SCENARIOS = [
@@ -141,6 +143,11 @@ crush_zone = "50 in"
 [vehicle.planar.beam]
 k = "2 kN/mm"
 yield_force = "5 kip"
+[vehicle.planar.rear_beam]
+shear_stiffness = "90 kN"
+[vehicle.planar.side_beam]
+shear_stiffness = "20 klbf"
+yield_force = "40 kN"
 [vehicle.planar.outline]
 cell_width = "3 in"
 side_depth = "300 mm"
@@ -175,6 +182,9 @@ def test_units_in_3d_files() -> None:
         5000 * 4.4482216152605
     )
     assert v.beam.c == 0.0, "defaults for what the file leaves out"
+    assert v.rear_beam.shear_stiffness == pytest.approx(9e4) and v.rear_beam.k == 0.0
+    assert v.side_beam.shear_stiffness == pytest.approx(2e4 * 4.4482216152605)
+    assert v.side_beam.yield_force == pytest.approx(4e4)
     o = v.outline
     assert o.cell_width == pytest.approx(0.0762) and o.side_depth == pytest.approx(0.3)
     assert (o.side_a, o.side_b, o.pillar_factor) == (pytest.approx(6e4), 1.1e6, 3.0)
@@ -233,6 +243,15 @@ def edit(old: str, new: str) -> str:
         (
             edit('yield_force = "5 kip"', 'yield_force = "5 m"'),
             r"vehicle\[0\]\.planar\.beam\.yield_force = '5 m'",
+        ),
+        (
+            edit('shear_stiffness = "90 kN"', 'shear_stiffness = "90 kN/m"'),
+            r"vehicle\[0\]\.planar\.rear_beam\.shear_stiffness = '90 kN/m'",
+        ),
+        (
+            edit('shear_stiffness = "90 kN"', 'shear_stiffness = "90 kN"\nk = "1 MN/m"'),
+            r"vehicle\[0\]\.planar\.rear_beam: BumperBeam\.shear_stiffness = 90000\.0: give k "
+            r"\(per link, 1e\+06 N/m\) or shear_stiffness",
         ),
         (
             edit('side_a = "60 kN/m"', 'side_a = "60 kN"'),
