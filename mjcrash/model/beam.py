@@ -10,8 +10,8 @@ spreads its load into the structure behind the cells next to it.
 Its stiffness is given one of two ways:
 
 * ``shear_stiffness`` (N): the force a link carries per unit slope of the dent along
-  the row. Cells a pitch p apart are joined by links of p / p... that is,
-  ``shear_stiffness / p`` N/m each, so the beam is the same beam at any cell width: a
+  the row. Cells a pitch p apart are joined by links of ``shear_stiffness / p`` N/m
+  each, so the beam is the same beam at any cell width: a
   string on the cells' crush laws, which spreads a load over about
   ``sqrt(shear_stiffness / b)`` each side (b: the cells' loading stiffness per unit
   width and crush, N/m^2). Why it matters: without it the only lateral coupling of the
@@ -22,8 +22,9 @@ Its stiffness is given one of two ways:
 * ``k`` (N/m): the stiffness of one link, whatever the cells' pitch (so halving the
   cell width doubles the links and the beam's stiffness per width with them).
 
-``yield_force`` (N) is a link's force at which it bends plastically, ``c`` (N s/m) a
-link's damping. The timestep rule treats the links as it treats the crush laws'
+``yield_force`` (N) is a link's force at which it bends plastically (a yielded link
+passes that force whatever the slope, so where the links yield, beside a pole, the beam
+no longer sets a length of its own), ``c`` (N s/m) a link's damping. The timestep rule treats the links as it treats the crush laws'
 unloading branches (:mod:`mjcrash.engine.build_planar`): they couple light cells to
 each other, and their fast modes carry no part of the crash pulse.
 """
