@@ -473,9 +473,7 @@ def _laws(veh: Vehicle3D, cell_laws: dict[str, tuple[AnyElement, ...]],
                 name=f"{name}/{cell.name}/{law_name}", vehicle=name, element=e,
                 coefs=coefs_of(e), channel=f"{name}/{cell.name}/{law_name}", source=source,
                 path=cell.index, share=cell.share if cell.row == "front" else 1.0))
-    beams = (("front", veh.beam, "beam"), ("rear", veh.rear_beam, "beam_rear"),
-             ("left", veh.side_beam, "beam_left"), ("right", veh.side_beam, "beam_right"))
-    for row, beam, prefix in beams:
+    for row, beam, prefix in veh.beams():
         if not beam.enabled:
             continue
         cells = veh.row(row)

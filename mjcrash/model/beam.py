@@ -24,9 +24,10 @@ Its stiffness is given one of two ways:
 
 ``yield_force`` (N) is a link's force at which it bends plastically (a yielded link
 passes that force whatever the slope, so where the links yield, beside a pole, the beam
-no longer sets a length of its own), ``c`` (N s/m) a link's damping. The timestep rule treats the links as it treats the crush laws'
-unloading branches (:mod:`mjcrash.engine.build_planar`): they couple light cells to
-each other, and their fast modes carry no part of the crash pulse.
+no longer sets a length of its own), ``c`` (N s/m) a link's damping. The timestep rule
+treats the links as it treats the crush laws' unloading branches
+(:mod:`mjcrash.engine.build_planar`): they couple light cells to each other, and their
+fast modes carry no part of the crash pulse.
 """
 
 from __future__ import annotations

@@ -424,6 +424,13 @@ class Vehicle3D:
         """The cells of one row ("front", "left", "right" or "rear"), in order."""
         return tuple(c for c in self.cells if c.row == name)
 
+    def beams(self) -> tuple[tuple[str, BumperBeam, str], ...]:
+        """(row, its beam, its links' channel prefix) of each row: ``beam`` across the
+        front, ``rear_beam`` across the rear, ``side_beam`` along both sides."""
+        return tuple(zip(("front", "rear", "left", "right"),
+                         (self.beam, self.rear_beam, self.side_beam, self.side_beam),
+                         BEAM_PREFIXES, strict=True))
+
     @functools.cached_property
     def _cell_laws(self) -> dict[str, tuple[Cell, tuple[AnyElement, ...]]]:
         """Cell name -> (the cell, its laws), made once: the laws are validated
