@@ -257,6 +257,11 @@ def install(stage_dir: Path, root: Path = ROOT) -> Path:
     if not manifest_file.is_file():
         raise SystemExit(f"{stage_dir}: no manifest.json: stage part 2 first")
     manifest = json.loads(manifest_file.read_text())
+    here_python = "{}.{}".format(*sys.version_info[:2])
+    if here_python != manifest["python"]:
+        raise SystemExit(f"this Python is {here_python}, the kit was packed for "
+                         f"{manifest['python']} (its wheels and plugin): set DEVICE_PYTHON "
+                         "in analysis/gpu_kit.py and pack again")
     missing = [k for k in manifest["files"] if not (stage_dir / Path(k).name).is_file()]
     if missing:
         raise SystemExit(

@@ -10,6 +10,7 @@ import io
 import json
 import lzma
 import os
+import sys
 import tarfile
 import zipfile
 from pathlib import Path
@@ -58,7 +59,8 @@ def fake_kit(tmp: Path) -> tuple[Path, Path, bytes]:
                             "pieces": [p.name for p in pieces]},
                 "plugin": {"file": PLUGIN,
                            "elements_c": kit.sha256(root / "mjcrash/plugin/elements.c")},
-                "wheels": ["fakepkg-1.0-py3-none-any.whl"], "files": files}
+                "wheels": ["fakepkg-1.0-py3-none-any.whl"], "files": files,
+                "python": "{}.{}".format(*sys.version_info[:2])}
     (stage / "manifest.json").write_text(json.dumps(manifest))
     return stage, root, so
 
@@ -113,3 +115,12 @@ def test_install_refuses_a_plugin_built_from_another_source(tmp_path: Path) -> N
     with pytest.raises(SystemExit, match="elements.c is not the one .* pack again"):
         kit.install(stage, root)
     assert not (root / "mjcrash" / PLUGIN).exists(), "nothing installed"
+
+
+def test_install_refuses_a_kit_for_another_python(tmp_path: Path) -> None:
+    stage, root, _ = fake_kit(tmp_path)
+    manifest = json.loads((stage / "manifest.json").read_text())
+    manifest["python"] = "2.7"
+    (stage / "manifest.json").write_text(json.dumps(manifest))
+    with pytest.raises(SystemExit, match=r"this Python is 3\.\d+, the kit was packed for 2\.7"):
+        kit.install(stage, root)
