@@ -33,7 +33,11 @@ capsules meets the next cell's capsule end as a wall across the groove, and push
 it along that cell's row, which no law resists: the outlines interlock (in
 ``oblique_low_overlap_56kph`` without flanks single contacts carry 8 to 49 kN that way
 for 35 ms and 358 kN at once), and whether a glancing impact catches or slides off then
-depends on where the grooves' ends fall, i.e. on the cell width.
+depends on where the grooves' ends fall, i.e. on the cell width. Beams on the rows
+(:mod:`mjcrash.model.beam`, off by default) drag a groove's neighbours in with it, so
+its ends are ramps rather than walls: with them the glancing map's engagement changes
+smoothly over overlap and angle (``analysis/report/glancing_map.md``, its fourth
+variant).
 
 Rest stops: what keeps a cell from moving out past its undeformed place. A cell whose
 laws all hold their set (side and rear cells: one CRASH3 law to the body) is held there
