@@ -81,8 +81,9 @@ def cell_force_per_width(result, vehicle: str, cell) -> float:
 
 def struck_deepest(sc, fraction: float) -> float:
     """m, the deepest crush of the struck car's rear cells (rear_end_50kph)."""
-    r = simulate(scaled(sc, fraction))
-    b = scaled(sc, fraction).vehicle_b
+    narrow = scaled(sc, fraction)
+    r = simulate(narrow)
+    b = narrow.vehicle_b
     return max(float(r.channels[f"{b.name}/{c.name}/crush"].max()) for c in b.row("rear"))
 
 

@@ -185,13 +185,13 @@ def pack(python_exe: str) -> int:
     pins = pinned()
     cache = KIT / "cache"
     wheels = download(pins, cache)
-    for part in ("part1", "part2"):
-        shutil.rmtree(KIT / part, ignore_errors=True)
-        (KIT / part).mkdir(parents=True)
-    p1, p2 = KIT / "part1", KIT / "part2"
-    work = KIT / "work"
-    shutil.rmtree(work, ignore_errors=True)
-    work.mkdir()
+    # built aside and moved into place at the end: a pack that fails leaves the last kit
+    building = KIT / "building"
+    shutil.rmtree(building, ignore_errors=True)
+    p1, p2, work = building / "part1", building / "part2", building / "work"
+    for d in (p1, p2, work):
+        d.mkdir(parents=True)
+    tree = tree_bytes()
     (warp_wheel,) = [w for w in wheels if w.name.startswith("warp_lang-")]
     # warp-lang: warp.so xz-compressed and cut in two, the rest as one tarball
     with zipfile.ZipFile(warp_wheel) as z:
@@ -218,7 +218,7 @@ def pack(python_exe: str) -> int:
         if w is not warp_wheel:
             shutil.copy2(w, p2 / w.name)
     plugin = build_plugin(python_exe, p2)
-    room = CALL_LIMIT - MARGIN - tree_bytes()
+    room = CALL_LIMIT - MARGIN - tree
     pieces = split(xz, room, p1 / "warp.so.xz.0", p2 / "warp.so.xz.1")
     manifest = {
         "versions": pins, "python": DEVICE_PYTHON,
@@ -232,10 +232,14 @@ def pack(python_exe: str) -> int:
     shutil.rmtree(work)
     for part in (p1, p2):
         size = sum(p.stat().st_size for p in part.iterdir())
-        print(f"{part.relative_to(ROOT)}: {size / 2**20:.1f} MiB "
-              f"(with the tree: {(size + tree_bytes()) / 2**20:.1f} of {CALL_LIMIT / 2**20:.0f})")
-        if size + tree_bytes() > CALL_LIMIT:
-            raise SystemExit(f"{part.name} does not fit one call")
+        print(f".gpu/{part.name}: {size / 2**20:.1f} MiB (with the tree: "
+              f"{(size + tree) / 2**20:.1f} of {CALL_LIMIT / 2**20:.0f})")
+        if size + tree > CALL_LIMIT:
+            raise SystemExit(f"{part.name} does not fit one call (the last kit is kept)")
+    for part in (p1, p2):
+        shutil.rmtree(KIT / part.name, ignore_errors=True)
+        part.rename(KIT / part.name)
+    building.rmdir()
     print('device call 1: carry [".gpu/part1"], command '
           '"python3 analysis/gpu_kit.py device --part 1"')
     print('device call 2, at once: carry [".gpu/part2"], command '
